@@ -1,0 +1,184 @@
+//! Analysis: statistics over samples and pixel conversions. Pure: no I/O.
+
+use serde::{Deserialize, Serialize};
+
+/// Summary statistics of one series of timings (nanoseconds).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Number of samples.
+    pub n: usize,
+    /// Smallest sample.
+    pub min: f64,
+    /// Median.
+    pub median: f64,
+    /// Arithmetic mean.
+    pub mean: f64,
+    /// 95th percentile (linear interpolation).
+    pub p95: f64,
+    /// Largest sample.
+    pub max: f64,
+    /// Sample standard deviation (n - 1).
+    pub stddev: f64,
+    /// Lower bound of the bootstrap 95% confidence interval of the median.
+    pub median_ci_low: f64,
+    /// Upper bound of the bootstrap 95% confidence interval of the median.
+    pub median_ci_high: f64,
+    /// Samples outside the Tukey fences (1.5 IQR beyond the quartiles); kept, only counted.
+    pub outliers: usize,
+}
+
+/// Number of bootstrap resamples for the median's confidence interval.
+pub const BOOTSTRAP_RESAMPLES: usize = 2000;
+
+/// Quantile `q` in `0..=1` of sorted data, linear interpolation between order statistics.
+pub fn quantile(sorted: &[f64], q: f64) -> f64 {
+    assert!(!sorted.is_empty(), "quantile of an empty series");
+    let pos = q.clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let lo = pos.floor() as usize;
+    let hi = pos.ceil() as usize;
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+/// A small deterministic PRNG (SplitMix64): bootstrap results are reproducible.
+#[derive(Clone, Debug)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        SplitMix64(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// A uniform index below `n` (n > 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        ((self.next_u64() as u128 * n as u128) >> 64) as usize
+    }
+}
+
+/// Summarises a series; `None` when it is empty.
+pub fn estimate(samples: &[f64]) -> Option<Estimate> {
+    if samples.is_empty() {
+        return None;
+    }
+    let mut sorted = samples.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let n = sorted.len();
+    let mean = sorted.iter().sum::<f64>() / n as f64;
+    let var = if n > 1 {
+        sorted.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+    } else {
+        0.0
+    };
+    let q1 = quantile(&sorted, 0.25);
+    let q3 = quantile(&sorted, 0.75);
+    let iqr = q3 - q1;
+    let outliers = sorted
+        .iter()
+        .filter(|&&x| x < q1 - 1.5 * iqr || x > q3 + 1.5 * iqr)
+        .count();
+    let (median_ci_low, median_ci_high) = bootstrap_median_ci(&sorted, BOOTSTRAP_RESAMPLES, 0x5EED);
+    Some(Estimate {
+        n,
+        min: sorted[0],
+        median: quantile(&sorted, 0.5),
+        mean,
+        p95: quantile(&sorted, 0.95),
+        max: sorted[n - 1],
+        stddev: var.sqrt(),
+        median_ci_low,
+        median_ci_high,
+        outliers,
+    })
+}
+
+/// Percentile bootstrap 95% confidence interval of the median.
+pub fn bootstrap_median_ci(samples: &[f64], resamples: usize, seed: u64) -> (f64, f64) {
+    let n = samples.len();
+    if n == 1 {
+        return (samples[0], samples[0]);
+    }
+    let mut rng = SplitMix64::new(seed);
+    let mut buf = vec![0.0; n];
+    let mut medians = Vec::with_capacity(resamples);
+    for _ in 0..resamples {
+        for slot in buf.iter_mut() {
+            *slot = samples[rng.below(n)];
+        }
+        buf.sort_by(f64::total_cmp);
+        medians.push(quantile(&buf, 0.5));
+    }
+    medians.sort_by(f64::total_cmp);
+    (quantile(&medians, 0.025), quantile(&medians, 0.975))
+}
+
+/// Converts premultiplied RGBA8 to straight alpha in place.
+pub fn unpremultiply(rgba: &mut [u8]) {
+    for px in rgba.chunks_exact_mut(4) {
+        let a = px[3] as u32;
+        if a != 0 && a != 255 {
+            for c in &mut px[..3] {
+                *c = ((*c as u32 * 255 + a / 2) / a).min(255) as u8;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimate_of_known_series() {
+        let e = estimate(&[1.0, 2.0, 3.0, 4.0, 100.0]).unwrap();
+        assert_eq!(e.n, 5);
+        assert_eq!(e.min, 1.0);
+        assert_eq!(e.median, 3.0);
+        assert_eq!(e.mean, 22.0);
+        assert_eq!(e.max, 100.0);
+        assert_eq!(e.outliers, 1, "100 lies past the upper Tukey fence");
+        assert!(e.median_ci_low <= e.median && e.median <= e.median_ci_high);
+        assert!((e.p95 - 80.8).abs() < 1e-9);
+    }
+
+    #[test]
+    fn constant_series_has_zero_spread() {
+        let e = estimate(&[7.0; 20]).unwrap();
+        assert_eq!(
+            (e.stddev, e.median_ci_low, e.median_ci_high),
+            (0.0, 7.0, 7.0)
+        );
+        assert!(estimate(&[]).is_none());
+    }
+
+    #[test]
+    fn bootstrap_ci_is_deterministic_and_brackets_median() {
+        let mut rng = SplitMix64::new(1);
+        for trial in 0..50 {
+            let n = 3 + trial;
+            let xs: Vec<f64> = (0..n).map(|_| (rng.next_u64() % 1000) as f64).collect();
+            let (lo, hi) = bootstrap_median_ci(&xs, 500, 9);
+            assert_eq!((lo, hi), bootstrap_median_ci(&xs, 500, 9));
+            let mut s = xs.clone();
+            s.sort_by(f64::total_cmp);
+            let m = quantile(&s, 0.5);
+            assert!(lo <= m && m <= hi, "median {m} outside [{lo}, {hi}]");
+            assert!(s[0] <= lo && hi <= s[n - 1]);
+        }
+    }
+
+    #[test]
+    fn unpremultiply_restores_colour() {
+        let mut px = [64, 0, 32, 128, 10, 20, 30, 0, 1, 2, 3, 255];
+        unpremultiply(&mut px);
+        assert_eq!(px, [128, 0, 64, 128, 10, 20, 30, 0, 1, 2, 3, 255]);
+    }
+}

@@ -1,0 +1,228 @@
+//! `host bench-overhead`: what the host itself costs.
+//!
+//! Side by side in one run, alternating round by round: resvg rendering a scene directly in
+//! this process, the same through the resvg plugin in a worker (the `host run` path), and the
+//! null plugin whose calls do nothing (the per-frame cost of the ABI call and the timer).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+
+use crate::analyze::{estimate, quantile};
+use crate::cli::{BenchArgs, PluginArgs};
+use crate::discover::{workspace_root, FIXTURE_PREFIX};
+use crate::event::{Event, Reporter};
+use crate::load::{self, LoadedPlugin, Role};
+use crate::plan::{self, PlanOptions, SceneEntry};
+use crate::protocol::SampleCounts;
+use crate::runner::{RunOptions, Runner};
+use crate::scene::{self, SceneOptions};
+
+struct Silent;
+
+impl Reporter for Silent {
+    fn event(&mut self, _: &Event<'_>) {}
+}
+
+/// Wet-frame median (ns) of resvg rendering `svg` in this process, as the plugin does.
+fn direct_round(
+    svg: &[u8],
+    base: &std::path::Path,
+    width: u32,
+    height: u32,
+    warmup: usize,
+    frames: usize,
+) -> Result<f64> {
+    let mut db = usvg::fontdb::Database::new();
+    db.load_system_fonts();
+    let opt = usvg::Options {
+        resources_dir: Some(base.to_path_buf()),
+        fontdb: std::sync::Arc::new(db),
+        ..usvg::Options::default()
+    };
+    let tree = usvg::Tree::from_data(svg, &opt).context("parse scene")?;
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(width, height).context("pixmap")?;
+    let size = tree.size();
+    let ts = resvg::tiny_skia::Transform::from_scale(
+        width as f32 / size.width(),
+        height as f32 / size.height(),
+    );
+    let mut frame = || {
+        pixmap.fill(resvg::tiny_skia::Color::TRANSPARENT);
+        resvg::render(&tree, ts, &mut pixmap.as_mut());
+    };
+    for _ in 0..warmup {
+        frame();
+    }
+    let mut samples = Vec::with_capacity(frames);
+    for _ in 0..frames {
+        let t = Instant::now();
+        frame();
+        samples.push(t.elapsed().as_nanos() as f64);
+    }
+    Ok(estimate(&samples).expect("frames > 0").median)
+}
+
+/// Wet-frame median (ns) of `plugin` rendering the scene through a worker.
+fn worker_round(
+    plugin: &LoadedPlugin,
+    scenes: &[SceneEntry],
+    size: u32,
+    samples: SampleCounts,
+) -> Result<f64> {
+    let plugins = std::slice::from_ref(plugin);
+    let jobs = plan::plan(
+        plugins,
+        scenes,
+        &PlanOptions {
+            size,
+            knobs: vec![],
+        },
+    )?;
+    let dir = tempfile::tempdir()?;
+    let options = RunOptions {
+        samples,
+        timeout: std::time::Duration::from_secs(120),
+        init: Default::default(),
+        run_dir: dir.path().to_path_buf(),
+        save_images: false,
+    };
+    let rows = Runner::new(plugins, scenes, options)?.run(&jobs, &mut Silent);
+    let row = &rows[0];
+    match &row.wet {
+        Some(e) if row.is_ok() => Ok(e.median),
+        _ => bail!("{} failed: {}", row.label.plugin, row.status),
+    }
+}
+
+fn null_plugin_path(explicit: &Option<PathBuf>) -> Result<PathBuf> {
+    if let Some(p) = explicit {
+        return Ok(p.clone());
+    }
+    let exe_dir = std::env::current_exe()?.parent().map(PathBuf::from);
+    let mut dirs: Vec<PathBuf> = exe_dir.into_iter().collect();
+    if let Some(root) = workspace_root() {
+        dirs.push(root.join("target/release"));
+        dirs.push(root.join("target/debug"));
+    }
+    let name = format!("{FIXTURE_PREFIX}null.so");
+    dirs.iter()
+        .map(|d| d.join(&name))
+        .find(|p| p.is_file())
+        .with_context(|| format!("{name} not found; build the workspace (`cargo build --release --workspace`) or pass --null-plugin"))
+}
+
+/// Runs the benchmark and prints the table.
+pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
+    let scene_path = match &args.scene {
+        Some(p) => p.clone(),
+        None => workspace_root()
+            .map(|r| r.join("../shared/corpus/thesis/Ghostscript_Tiger.svg"))
+            .filter(|p| p.is_file())
+            .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene")?,
+    };
+    let reg = plugin_args.registry(&[]);
+    let resvg = reg
+        .select(&["resvg".to_string()], Role::Renderer)?
+        .remove(0);
+    let null_path = null_plugin_path(&args.null_plugin)?;
+    let null = load::load(&crate::discover::PluginCandidate {
+        path: std::fs::canonicalize(&null_path)?,
+        origin: crate::discover::Origin::Explicit,
+    })
+    .with_context(|| format!("cannot load {}", null_path.display()))?;
+    let name = scene_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let scenes = plan::load_scenes(
+        &[(name.clone(), scene_path.clone())],
+        &SceneOptions {
+            font_dirs: vec![],
+            system_fonts: true,
+        },
+    );
+    let loaded = scenes[0]
+        .loaded
+        .as_ref()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
+    let (w, h) = scene::output_size(&loaded.scene, args.size);
+    let svg = std::fs::read(&scene_path)?;
+    let base = scene_path.parent().map(PathBuf::from).unwrap_or_default();
+    let samples = SampleCounts {
+        dry: 1,
+        warmup: 5,
+        wet: args.frames.max(1),
+        readback: 1,
+    };
+    println!(
+        "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
+        samples.wet, args.rounds
+    );
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header([
+        "round",
+        "in-process ms",
+        "worker ms",
+        "ratio",
+        "null plugin ns/frame",
+    ]);
+    let (mut direct, mut worker, mut nulls, mut ratios) = (vec![], vec![], vec![], vec![]);
+    let mut csv_rows = vec![];
+    for round in 0..args.rounds.max(1) {
+        let d = direct_round(&svg, &base, w, h, samples.warmup, samples.wet)?;
+        let wk = worker_round(&resvg, &scenes, args.size, samples)?;
+        let n = worker_round(&null, &scenes, args.size, samples)?;
+        t.add_row([
+            round.to_string(),
+            format!("{:.3}", d / 1e6),
+            format!("{:.3}", wk / 1e6),
+            format!("{:.4}", wk / d),
+            format!("{n:.0}"),
+        ]);
+        csv_rows.push([
+            round.to_string(),
+            d.to_string(),
+            wk.to_string(),
+            (wk / d).to_string(),
+            n.to_string(),
+        ]);
+        direct.push(d);
+        worker.push(wk);
+        nulls.push(n);
+        ratios.push(wk / d);
+    }
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        quantile(v, 0.5)
+    };
+    let (d, wk, n, r) = (
+        med(&mut direct),
+        med(&mut worker),
+        med(&mut nulls),
+        med(&mut ratios),
+    );
+    t.add_row([
+        "median".into(),
+        format!("{:.3}", d / 1e6),
+        format!("{:.3}", wk / 1e6),
+        format!("{r:.4}"),
+        format!("{n:.0}"),
+    ]);
+    println!("{t}");
+    let verdict = if r <= 1.05 { "within" } else { "OVER" };
+    println!(
+        "worker / in-process wet-frame median ratio: {r:.4} ({verdict} the 1.05 target); null plugin: {n:.0} ns per frame"
+    );
+    if let Some(path) = &args.csv {
+        let mut w = csv::Writer::from_path(path)?;
+        w.write_record(["round", "in_process_ns", "worker_ns", "ratio", "null_ns"])?;
+        for row in csv_rows {
+            w.write_record(row)?;
+        }
+        w.flush()?;
+    }
+    Ok(())
+}

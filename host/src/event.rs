@@ -1,0 +1,60 @@
+//! Events: the runner's only way of speaking to reporters. Each variant is a past-tense fact.
+
+use std::path::PathBuf;
+
+use crate::measure::Row;
+use crate::protocol::JobId;
+
+/// Something that happened during a run.
+#[derive(Debug)]
+pub enum Event<'a> {
+    /// The run began.
+    RunStarted {
+        /// The results folder.
+        run_dir: &'a PathBuf,
+        /// How many jobs it has.
+        jobs: usize,
+    },
+    /// A job was handed to a worker.
+    JobStarted {
+        /// The job.
+        job: JobId,
+        /// `plugin / scene`.
+        title: String,
+    },
+    /// A job ended, successfully or not; its row is final.
+    JobFinished {
+        /// The row.
+        row: &'a Row,
+    },
+    /// A worker died or hung and will be replaced for the remaining jobs.
+    WorkerLost {
+        /// Renderer name.
+        plugin: &'a str,
+        /// Why.
+        reason: String,
+    },
+    /// The run ended.
+    RunFinished {
+        /// Every row, in job order.
+        rows: &'a [Row],
+    },
+}
+
+/// Receives events.
+pub trait Reporter {
+    /// Handles one event. Errors are the reporter's to surface (a file reporter that cannot
+    /// write stops the run via `failed`).
+    fn event(&mut self, event: &Event<'_>);
+}
+
+/// Sends each event to several reporters in order.
+pub struct Fanout<'a>(pub Vec<&'a mut dyn Reporter>);
+
+impl Reporter for Fanout<'_> {
+    fn event(&mut self, event: &Event<'_>) {
+        for r in self.0.iter_mut() {
+            r.event(event);
+        }
+    }
+}

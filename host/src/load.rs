@@ -1,0 +1,426 @@
+//! Loading: open a candidate, check its ABI, read what it provides.
+//!
+//! Each file is opened with `lib_header_from_path` and checked with `init_root_module`, never
+//! `RootModule::load_from_file`, which caches one module per type and would hand back the first
+//! plugin for every later path. Libraries are never unloaded.
+
+use std::path::{Path, PathBuf};
+
+use abi_stable::library::{lib_header_from_path, LibraryError};
+use abi_stable::std_types::RResult;
+use vgpu_plugin_api::{
+    MonitorInfo, PluginModuleRef, RendererBox, RendererInfo, TessellatorBox, TessellatorInfo,
+    ABI_VERSION,
+};
+
+use crate::discover::{Origin, PluginCandidate};
+
+/// Why a file was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LoadError {
+    /// Nothing readable at the path (e.g. a dangling symbolic link).
+    #[error("no such file (dangling link?)")]
+    Missing,
+    /// The path is a folder.
+    #[error("is a directory, not a shared library")]
+    Directory,
+    /// The dynamic loader refused it.
+    #[error("not a shared library: {detail}")]
+    NotSharedLibrary {
+        /// The loader's message.
+        detail: String,
+    },
+    /// A shared library without the vgpu root module.
+    #[error("not a vgpu plugin: no abi_stable root module exported")]
+    NotAPlugin,
+    /// Built against another plugin-api version.
+    #[error(
+        "ABI version mismatch: host speaks plugin-api {expected}, plugin was built against {found}"
+    )]
+    AbiMismatch {
+        /// The host's plugin-api version.
+        expected: String,
+        /// The plugin's plugin-api version.
+        found: String,
+    },
+    /// Same version number but the types differ.
+    #[error("ABI layout mismatch: {detail}")]
+    AbiLayout {
+        /// The last `Error:` line of abi_stable's report.
+        detail: String,
+    },
+    /// The plugin's factory or `info()` failed.
+    #[error("{role} factory failed: {message}")]
+    Factory {
+        /// `renderer`, `tessellator` or `monitor`.
+        role: &'static str,
+        /// The plugin's message.
+        message: String,
+    },
+    /// The root module exports no factory at all.
+    #[error("plugin provides no renderer, tessellator or monitor")]
+    Empty,
+}
+
+/// A file that was refused, with the reason.
+#[derive(Debug, Clone)]
+pub struct Refusal {
+    /// The file.
+    pub path: PathBuf,
+    /// Where it was found.
+    pub origin: Origin,
+    /// Why.
+    pub error: LoadError,
+}
+
+/// A loaded plugin and the roles it provides.
+#[derive(Clone)]
+pub struct LoadedPlugin {
+    /// The file.
+    pub path: PathBuf,
+    /// Where it was found.
+    pub origin: Origin,
+    /// The root module.
+    pub module: PluginModuleRef,
+    /// Renderer description, if it is one.
+    pub renderer: Option<RendererInfo>,
+    /// Tessellator description, if it is one.
+    pub tessellator: Option<TessellatorInfo>,
+    /// Monitor description, if it is one.
+    pub monitor: Option<MonitorInfo>,
+}
+
+impl std::fmt::Debug for LoadedPlugin {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LoadedPlugin")
+            .field("path", &self.path)
+            .field("renderer", &self.renderer.as_ref().map(|r| r.name.as_str()))
+            .field(
+                "tessellator",
+                &self.tessellator.as_ref().map(|t| t.name.as_str()),
+            )
+            .finish()
+    }
+}
+
+/// The last line of a long abi_stable report that starts with `Error:`, or its last line.
+fn essential_line(report: &str) -> String {
+    let lines: Vec<&str> = report
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    lines
+        .iter()
+        .rev()
+        .find(|l| l.starts_with("Error:"))
+        .or(lines.last())
+        .map(|l| l.to_string())
+        .unwrap_or_default()
+}
+
+fn map_library_error(err: LibraryError) -> LoadError {
+    match err {
+        LibraryError::OpenError { err, .. } => {
+            // dlerror repeats the path; keep what follows it.
+            let text = err.to_string();
+            let detail = text.rsplit(": ").next().unwrap_or(&text).to_string();
+            LoadError::NotSharedLibrary { detail }
+        }
+        LibraryError::GetSymbolError { .. } => LoadError::NotAPlugin,
+        LibraryError::IncompatibleVersionNumber {
+            expected_version,
+            actual_version,
+            ..
+        } => LoadError::AbiMismatch {
+            expected: expected_version.to_string(),
+            found: actual_version.to_string(),
+        },
+        other => LoadError::AbiLayout {
+            detail: essential_line(&other.to_string()),
+        },
+    }
+}
+
+/// Opens a plugin file and checks its ABI; returns the root module.
+pub fn open_module(path: &Path) -> Result<PluginModuleRef, LoadError> {
+    let meta = std::fs::metadata(path).map_err(|_| LoadError::Missing)?;
+    if meta.is_dir() {
+        return Err(LoadError::Directory);
+    }
+    let header = lib_header_from_path(path).map_err(map_library_error)?;
+    // abi_stable accepts a newer minor version and then fails deep in the layout check; the
+    // rule here is stricter and says so plainly: same minor while at 0.x, same major after.
+    let found = header.version_strings();
+    let found = found.version.to_string();
+    if !abi_compatible(ABI_VERSION, &found) {
+        return Err(LoadError::AbiMismatch {
+            expected: ABI_VERSION.to_string(),
+            found,
+        });
+    }
+    header
+        .init_root_module::<PluginModuleRef>()
+        .map_err(map_library_error)
+}
+
+/// Whether a plugin built against plugin-api `found` can be loaded by a host speaking
+/// `expected`: same major, and same minor while the major is 0.
+pub fn abi_compatible(expected: &str, found: &str) -> bool {
+    let parse = |v: &str| -> Option<(u64, u64)> {
+        let mut it = v.split('.');
+        Some((it.next()?.parse().ok()?, it.next()?.parse().ok()?))
+    };
+    match (parse(expected), parse(found)) {
+        (Some((0, a)), Some((0, b))) => a == b,
+        (Some((a, _)), Some((b, _))) => a == b,
+        _ => false,
+    }
+}
+
+/// Creates a renderer instance from a module.
+pub fn new_renderer(module: PluginModuleRef) -> Result<Option<RendererBox>, LoadError> {
+    let Some(factory) = module.new_renderer() else {
+        return Ok(None);
+    };
+    match factory() {
+        RResult::ROk(r) => Ok(Some(r)),
+        RResult::RErr(e) => Err(LoadError::Factory {
+            role: "renderer",
+            message: e.message.into(),
+        }),
+    }
+}
+
+/// Creates a tessellator instance from a module.
+pub fn new_tessellator(module: PluginModuleRef) -> Result<Option<TessellatorBox>, LoadError> {
+    let Some(factory) = module.new_tessellator() else {
+        return Ok(None);
+    };
+    match factory() {
+        RResult::ROk(t) => Ok(Some(t)),
+        RResult::RErr(e) => Err(LoadError::Factory {
+            role: "tessellator",
+            message: e.message.into(),
+        }),
+    }
+}
+
+fn factory_error(role: &'static str, e: vgpu_plugin_api::PluginError) -> LoadError {
+    LoadError::Factory {
+        role,
+        message: e.message.into(),
+    }
+}
+
+/// Loads one candidate and reads the description of every role it provides.
+pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
+    let module = open_module(&candidate.path)?;
+    let renderer = match new_renderer(module)? {
+        Some(r) => Some(
+            r.info()
+                .into_result()
+                .map_err(|e| factory_error("renderer", e))?,
+        ),
+        None => None,
+    };
+    let tessellator = match new_tessellator(module)? {
+        Some(t) => Some(
+            t.info()
+                .into_result()
+                .map_err(|e| factory_error("tessellator", e))?,
+        ),
+        None => None,
+    };
+    let monitor = match module.new_monitor() {
+        Some(factory) => {
+            let m = factory()
+                .into_result()
+                .map_err(|e| factory_error("monitor", e))?;
+            Some(
+                m.info()
+                    .into_result()
+                    .map_err(|e| factory_error("monitor", e))?,
+            )
+        }
+        None => None,
+    };
+    if renderer.is_none() && tessellator.is_none() && monitor.is_none() {
+        return Err(LoadError::Empty);
+    }
+    Ok(LoadedPlugin {
+        path: candidate.path.clone(),
+        origin: candidate.origin,
+        module,
+        renderer,
+        tessellator,
+        monitor,
+    })
+}
+
+/// Every loaded plugin and every refusal of one discovery pass.
+#[derive(Debug, Default)]
+pub struct Registry {
+    /// Plugins that loaded.
+    pub plugins: Vec<LoadedPlugin>,
+    /// Files that were refused.
+    pub refused: Vec<Refusal>,
+}
+
+/// Why `--plugin NAME` did not resolve.
+#[derive(Debug, thiserror::Error)]
+pub enum SelectError {
+    /// No plugin of that name.
+    #[error("plugin `{name}` not found (known {role}s: {known})")]
+    NotFound {
+        /// The name asked for.
+        name: String,
+        /// `renderer` or `tessellator`.
+        role: &'static str,
+        /// The names that exist.
+        known: String,
+    },
+    /// Several plugins share the name.
+    #[error("plugin name `{name}` is ambiguous: {paths} (pass a path instead)")]
+    Ambiguous {
+        /// The name asked for.
+        name: String,
+        /// The files that provide it.
+        paths: String,
+    },
+}
+
+/// Plugin roles a selection looks at.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Renderers.
+    Renderer,
+    /// Tessellators.
+    Tessellator,
+}
+
+impl Registry {
+    /// Loads every candidate.
+    pub fn load_all(candidates: &[PluginCandidate]) -> Registry {
+        let mut reg = Registry::default();
+        for c in candidates {
+            match load(c) {
+                Ok(p) => reg.plugins.push(p),
+                Err(error) => reg.refused.push(Refusal {
+                    path: c.path.clone(),
+                    origin: c.origin,
+                    error,
+                }),
+            }
+        }
+        reg
+    }
+
+    fn name_of(p: &LoadedPlugin, role: Role) -> Option<&str> {
+        match role {
+            Role::Renderer => p.renderer.as_ref().map(|r| r.name.as_str()),
+            Role::Tessellator => p.tessellator.as_ref().map(|t| t.name.as_str()),
+        }
+    }
+
+    /// Plugins of a role, by name or path; all of them (drop-in and built) when `names` is
+    /// empty.
+    pub fn select(&self, names: &[String], role: Role) -> Result<Vec<LoadedPlugin>, SelectError> {
+        let of_role: Vec<&LoadedPlugin> = self
+            .plugins
+            .iter()
+            .filter(|p| Registry::name_of(p, role).is_some())
+            .collect();
+        if names.is_empty() {
+            return Ok(of_role.into_iter().cloned().collect());
+        }
+        let mut out = Vec::new();
+        for name in names {
+            let as_path = std::fs::canonicalize(name).ok();
+            let hits: Vec<&&LoadedPlugin> = of_role
+                .iter()
+                .filter(|p| {
+                    Registry::name_of(p, role) == Some(name.as_str())
+                        || as_path.as_deref() == Some(p.path.as_path())
+                })
+                .collect();
+            match hits.len() {
+                0 => {
+                    let mut known: Vec<&str> = of_role
+                        .iter()
+                        .filter_map(|p| Registry::name_of(p, role))
+                        .collect();
+                    known.sort();
+                    known.dedup();
+                    return Err(SelectError::NotFound {
+                        name: name.clone(),
+                        role: match role {
+                            Role::Renderer => "renderer",
+                            Role::Tessellator => "tessellator",
+                        },
+                        known: if known.is_empty() {
+                            "none".into()
+                        } else {
+                            known.join(", ")
+                        },
+                    });
+                }
+                1 => out.push((*hits[0]).clone()),
+                _ => {
+                    let paths: Vec<String> =
+                        hits.iter().map(|p| p.path.display().to_string()).collect();
+                    return Err(SelectError::Ambiguous {
+                        name: name.clone(),
+                        paths: paths.join(", "),
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The plugin-api version this host speaks.
+pub fn host_abi_version() -> &'static str {
+    ABI_VERSION
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn keeps_the_last_error_line_of_a_long_report() {
+        let report = "noise\n  Error: first\nmore noise\n  Error: the real one\ntrailer";
+        assert_eq!(essential_line(report), "Error: the real one");
+        assert_eq!(essential_line("only\nlines"), "lines");
+    }
+
+    #[test]
+    fn abi_compatibility_rule() {
+        assert!(abi_compatible("0.1.0", "0.1.7"));
+        assert!(!abi_compatible("0.1.0", "0.2.0"));
+        assert!(!abi_compatible("0.2.0", "0.1.0"));
+        assert!(abi_compatible("1.2.0", "1.0.0"));
+        assert!(!abi_compatible("1.0.0", "2.0.0"));
+        assert!(!abi_compatible("0.1.0", "garbage"));
+    }
+
+    #[test]
+    fn refuses_text_files_and_folders() {
+        let dir = tempfile::tempdir().unwrap();
+        let text = dir.path().join("x.so");
+        std::fs::write(&text, "not a library").unwrap();
+        assert!(matches!(
+            open_module(&text),
+            Err(LoadError::NotSharedLibrary { .. })
+        ));
+        let folder = dir.path().join("d.so");
+        std::fs::create_dir(&folder).unwrap();
+        assert_eq!(open_module(&folder).err(), Some(LoadError::Directory));
+        assert_eq!(
+            open_module(&dir.path().join("none.so")).err(),
+            Some(LoadError::Missing)
+        );
+    }
+}

@@ -1,0 +1,226 @@
+//! Measurement rows: a job's raw samples (or its failure) become one [`Row`] with estimates.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use crate::analyze::{estimate, Estimate};
+use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage};
+
+/// How a job ended. Displayed as the `status` column.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Measured.
+    Ok,
+    /// The plugin (or the input) returned an error.
+    Error(String),
+    /// The plugin panicked and the panic was caught.
+    Panicked(String),
+    /// The worker died of a signal.
+    Crashed(String),
+    /// The worker aborted (SIGABRT; also an uncaught panic inside abi_stable).
+    Aborted,
+    /// The worker exited by itself with a code.
+    Exited(i32),
+    /// The job ran past its time limit and was killed.
+    TimedOut(u64),
+    /// The worker ran out of memory.
+    OutOfMemory,
+    /// The plugin's output broke the contract.
+    InvalidOutput(String),
+    /// The scene needs features the renderer lacks.
+    Unsupported(Vec<String>),
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Status::Ok => f.write_str("ok"),
+            Status::Error(m) => write!(f, "error: {m}"),
+            Status::Panicked(m) => write!(f, "panicked: {m}"),
+            Status::Crashed(sig) => write!(f, "crashed: {sig}"),
+            Status::Aborted => f.write_str("aborted"),
+            Status::Exited(code) => write!(f, "exited {code}"),
+            Status::TimedOut(s) => write!(f, "timed out after {s} s"),
+            Status::OutOfMemory => f.write_str("out of memory"),
+            Status::InvalidOutput(m) => write!(f, "invalid output: {m}"),
+            Status::Unsupported(needs) => write!(f, "unsupported: needs {}", needs.join(", ")),
+        }
+    }
+}
+
+impl Status {
+    /// The status without its detail (`ok`, `error`, `crashed`, ...), for counting.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::Error(_) => "error",
+            Status::Panicked(_) => "panicked",
+            Status::Crashed(_) => "crashed",
+            Status::Aborted => "aborted",
+            Status::Exited(_) => "exited",
+            Status::TimedOut(_) => "timed out",
+            Status::OutOfMemory => "out of memory",
+            Status::InvalidOutput(_) => "invalid output",
+            Status::Unsupported(_) => "unsupported",
+        }
+    }
+
+    /// The status for a failure reported by a live worker.
+    pub fn from_failure(f: &Failure) -> Status {
+        match f.kind {
+            FailureKind::Error => Status::Error(f.message.clone()),
+            FailureKind::Panicked => Status::Panicked(f.message.clone()),
+            FailureKind::Unsupported => Status::Unsupported(vec![f.message.clone()]),
+            FailureKind::InvalidOutput => Status::InvalidOutput(f.message.clone()),
+        }
+    }
+}
+
+/// What the host knows about a job before it runs.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct JobLabel {
+    /// The job's id.
+    pub job: JobId,
+    /// Renderer name.
+    pub plugin: String,
+    /// Renderer version.
+    pub plugin_version: String,
+    /// Plugin file.
+    pub plugin_path: PathBuf,
+    /// Scene name (path relative to its assets folder).
+    pub scene: String,
+    /// Scene file.
+    pub scene_path: PathBuf,
+    /// Knob values, as text.
+    pub knobs: BTreeMap<String, String>,
+    /// Output width.
+    pub width: u32,
+    /// Output height.
+    pub height: u32,
+}
+
+/// One measured (or failed) job: a line of `measurements.jsonl`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Row {
+    /// Identity of the job.
+    #[serde(flatten)]
+    pub label: JobLabel,
+    /// How it ended, as text (`ok`, `crashed: SIGSEGV`, ...).
+    pub status: String,
+    /// The status without detail.
+    pub status_kind: String,
+    /// The stage it was in when it failed.
+    pub stage: Option<Stage>,
+    /// Host-side SVG parse time (ns).
+    pub parse_ns: Option<u64>,
+    /// Host-side lowering time (ns).
+    pub lower_ns: Option<u64>,
+    /// Instance creation + `init` (ns).
+    pub init_ns: Option<u64>,
+    /// First `prepare` after `init` (ns).
+    pub cold_prepare_ns: Option<u64>,
+    /// First frame after that (ns).
+    pub cold_render_ns: Option<u64>,
+    /// Dry samples: `prepare` + first frame (ns).
+    pub dry: Option<Estimate>,
+    /// The `prepare` part of the dry samples (ns).
+    pub prepare: Option<Estimate>,
+    /// Wet samples: frames after `prepare` (ns).
+    pub wet: Option<Estimate>,
+    /// `read_pixels` (ns).
+    pub readback: Option<Estimate>,
+    /// Every wet frame time in order (ns).
+    pub frames_ns: Vec<u64>,
+    /// Plugin counters.
+    pub counters: BTreeMap<String, f64>,
+    /// Adapter and device properties.
+    pub device: BTreeMap<String, String>,
+    /// The last frame, relative to the run folder.
+    pub image: Option<String>,
+}
+
+fn series(v: &[u64]) -> Option<Estimate> {
+    let xs: Vec<f64> = v.iter().map(|&x| x as f64).collect();
+    estimate(&xs)
+}
+
+impl Row {
+    /// A row with no measurements.
+    pub fn failed(label: JobLabel, status: &Status, stage: Option<Stage>) -> Row {
+        Row {
+            label,
+            status: status.to_string(),
+            status_kind: status.kind().to_string(),
+            stage,
+            parse_ns: None,
+            lower_ns: None,
+            init_ns: None,
+            cold_prepare_ns: None,
+            cold_render_ns: None,
+            dry: None,
+            prepare: None,
+            wet: None,
+            readback: None,
+            frames_ns: Vec::new(),
+            counters: BTreeMap::new(),
+            device: BTreeMap::new(),
+            image: None,
+        }
+    }
+
+    /// A row from a finished measurement.
+    pub fn measured(label: JobLabel, s: RenderSamples, image: Option<String>) -> Row {
+        let mut row = Row::failed(label, &Status::Ok, None);
+        row.init_ns = Some(s.init_ns);
+        row.cold_prepare_ns = Some(s.cold_prepare_ns);
+        row.cold_render_ns = Some(s.cold_render_ns);
+        row.dry = series(&s.dry_ns);
+        row.prepare = series(&s.prepare_ns);
+        row.wet = series(&s.wet_ns);
+        row.readback = series(&s.readback_ns);
+        row.frames_ns = s.wet_ns;
+        row.counters = s
+            .counters
+            .into_iter()
+            .map(|c| (c.name.into(), c.value))
+            .collect();
+        row.device = s
+            .device
+            .into_iter()
+            .map(|p| (p.key.into(), p.value.into()))
+            .collect();
+        row.image = image;
+        row
+    }
+
+    /// Whether the job measured successfully.
+    pub fn is_ok(&self) -> bool {
+        self.status_kind == "ok"
+    }
+
+    /// Cold first frame: first prepare + first render (ns).
+    pub fn cold_ns(&self) -> Option<u64> {
+        Some(self.cold_prepare_ns? + self.cold_render_ns?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn statuses_read_as_documented() {
+        assert_eq!(
+            Status::Crashed("SIGSEGV".into()).to_string(),
+            "crashed: SIGSEGV"
+        );
+        assert_eq!(Status::TimedOut(30).to_string(), "timed out after 30 s");
+        assert_eq!(
+            Status::Unsupported(vec!["mask".into(), "filter:feGaussianBlur".into()]).to_string(),
+            "unsupported: needs mask, filter:feGaussianBlur"
+        );
+        assert_eq!(Status::Aborted.kind(), "aborted");
+    }
+}

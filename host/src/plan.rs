@@ -1,0 +1,213 @@
+//! Planning: which (renderer, scene, knobs) jobs a run has, and which are settled before they
+//! run (a scene that failed to load, a scene that needs features the renderer lacks).
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use vgpu_plugin_api::{KnobSetting, KnobValue, RendererInfo};
+
+use crate::load::LoadedPlugin;
+use crate::measure::{JobLabel, Status};
+use crate::protocol::JobId;
+use crate::scene::{self, LoadedScene, SceneError};
+
+/// A scene of the run: where it came from and what loading it gave.
+#[derive(Debug)]
+pub struct SceneEntry {
+    /// Name shown in reports: the path relative to its assets folder.
+    pub name: String,
+    /// The file.
+    pub path: PathBuf,
+    /// The lowered scene, or why it could not be loaded.
+    pub loaded: Result<LoadedScene, SceneError>,
+}
+
+/// Lists the SVG files under each folder (recursively), sorted; a file is taken as is.
+pub fn scene_files(roots: &[PathBuf]) -> Vec<(String, PathBuf)> {
+    fn walk(dir: &Path, root: &Path, out: &mut Vec<(String, PathBuf)>) {
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return;
+        };
+        let mut paths: Vec<PathBuf> = entries.filter_map(Result::ok).map(|e| e.path()).collect();
+        paths.sort();
+        for p in paths {
+            if p.is_dir() {
+                walk(&p, root, out);
+            } else if p
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("svg") || e.eq_ignore_ascii_case("svgz"))
+            {
+                let name = p
+                    .strip_prefix(root)
+                    .unwrap_or(&p)
+                    .to_string_lossy()
+                    .into_owned();
+                out.push((name, p));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for root in roots {
+        if root.is_file() {
+            let name = root
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            out.push((name, root.clone()));
+        } else {
+            walk(root, root, &mut out);
+        }
+    }
+    out
+}
+
+/// Loads every scene file.
+pub fn load_scenes(files: &[(String, PathBuf)], options: &scene::SceneOptions) -> Vec<SceneEntry> {
+    let fontdb = scene::font_database(options);
+    files
+        .iter()
+        .map(|(name, path)| SceneEntry {
+            name: name.clone(),
+            path: path.clone(),
+            loaded: scene::load(path, &fontdb),
+        })
+        .collect()
+}
+
+/// One planned job.
+#[derive(Clone, Debug)]
+pub struct Job {
+    /// Identity, as reported.
+    pub label: JobLabel,
+    /// Index into the run's renderer plugins.
+    pub plugin: usize,
+    /// Index into the run's scenes.
+    pub scene: usize,
+    /// Knob values passed to `prepare`.
+    pub knobs: Vec<KnobSetting>,
+    /// Set when the job's outcome is known without running it.
+    pub settled: Option<Status>,
+}
+
+/// Knob values from the command line: `name=value`.
+#[derive(Clone, Debug, Default)]
+pub struct PlanOptions {
+    /// Longest output side in pixels.
+    pub size: u32,
+    /// `--knob name=value` pairs, applied to every renderer that has the knob.
+    pub knobs: Vec<(String, String)>,
+}
+
+/// Why the command-line knobs do not fit.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanError {
+    /// A `--knob` value is invalid for a renderer that has the knob.
+    #[error("knob `{name}` of `{plugin}`: {message}")]
+    BadKnob {
+        /// Renderer.
+        plugin: String,
+        /// Knob.
+        name: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// No selected renderer has the knob.
+    #[error("no selected renderer has a knob `{name}`")]
+    UnknownKnob {
+        /// Knob.
+        name: String,
+    },
+}
+
+/// The knob settings for one renderer: defaults, overridden by the command line.
+pub fn knob_settings(
+    info: &RendererInfo,
+    overrides: &[(String, String)],
+) -> Result<Vec<KnobSetting>, PlanError> {
+    info.knobs
+        .iter()
+        .map(|spec| {
+            let value = match overrides
+                .iter()
+                .rev()
+                .find(|(n, _)| n == spec.name.as_str())
+            {
+                Some((_, text)) => spec
+                    .kind
+                    .parse(text)
+                    .map_err(|message| PlanError::BadKnob {
+                        plugin: info.name.to_string(),
+                        name: spec.name.to_string(),
+                        message,
+                    })?,
+                None => spec.kind.default_value(),
+            };
+            Ok(KnobSetting::new(spec.name.as_str(), value))
+        })
+        .collect()
+}
+
+fn knob_text(knobs: &[KnobSetting]) -> BTreeMap<String, String> {
+    knobs
+        .iter()
+        .map(|k| (k.name.to_string(), display(&k.value)))
+        .collect()
+}
+
+fn display(v: &KnobValue) -> String {
+    v.to_string()
+}
+
+/// Plans every (renderer, scene) job, renderer by renderer.
+pub fn plan(
+    renderers: &[LoadedPlugin],
+    scenes: &[SceneEntry],
+    options: &PlanOptions,
+) -> Result<Vec<Job>, PlanError> {
+    for (name, _) in &options.knobs {
+        let known = renderers
+            .iter()
+            .filter_map(|p| p.renderer.as_ref())
+            .any(|r| r.knobs.iter().any(|k| k.name.as_str() == name));
+        if !known {
+            return Err(PlanError::UnknownKnob { name: name.clone() });
+        }
+    }
+    let mut jobs = Vec::new();
+    for (pi, plugin) in renderers.iter().enumerate() {
+        let info = plugin.renderer.as_ref().expect("renderers only");
+        let knobs = knob_settings(info, &options.knobs)?;
+        for (si, entry) in scenes.iter().enumerate() {
+            let (width, height) = match &entry.loaded {
+                Ok(s) => scene::output_size(&s.scene, options.size),
+                Err(_) => (0, 0),
+            };
+            let settled = match &entry.loaded {
+                Err(e) => Some(Status::Error(format!("{}: {e}", entry.path.display()))),
+                Ok(s) => {
+                    let missing = s.scene.features.difference(&info.features);
+                    (!missing.is_empty()).then(|| Status::Unsupported(missing.names()))
+                }
+            };
+            jobs.push(Job {
+                label: JobLabel {
+                    job: JobId(jobs.len() as u64),
+                    plugin: info.name.to_string(),
+                    plugin_version: info.version.to_string(),
+                    plugin_path: plugin.path.clone(),
+                    scene: entry.name.clone(),
+                    scene_path: entry.path.clone(),
+                    knobs: knob_text(&knobs),
+                    width,
+                    height,
+                },
+                plugin: pi,
+                scene: si,
+                knobs: knobs.clone(),
+                settled,
+            });
+        }
+    }
+    Ok(jobs)
+}

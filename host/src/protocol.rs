@@ -1,0 +1,186 @@
+//! The worker protocol: JSON lines between the runner and a `host worker` child.
+//!
+//! Requests go to the worker's stdin. Replies come back on the file descriptor that was the
+//! worker's stdout when it started; the worker points its own fd 1 at stderr before loading a
+//! plugin, so whatever a plugin prints cannot corrupt the channel.
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+use vgpu_plugin_api::{Counter, InitOptions, KnobSetting, Property};
+
+/// A job's id, unique within a run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct JobId(pub u64);
+
+impl std::fmt::Display for JobId {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "#{}", self.0)
+    }
+}
+
+/// How many samples of each stage to take.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SampleCounts {
+    /// Dry samples: a fresh `prepare` plus the first frame after it.
+    pub dry: usize,
+    /// Frames rendered and discarded before wet samples.
+    pub warmup: usize,
+    /// Wet samples: frames after `prepare`, each timed.
+    pub wet: usize,
+    /// Readback samples.
+    pub readback: usize,
+}
+
+impl Default for SampleCounts {
+    fn default() -> Self {
+        SampleCounts {
+            dry: 10,
+            warmup: 5,
+            wet: 50,
+            readback: 5,
+        }
+    }
+}
+
+/// One render job as the worker sees it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RenderJob {
+    /// The job's id.
+    pub job: JobId,
+    /// The lowered scene, serialized as JSON by the runner.
+    pub scene_file: PathBuf,
+    /// Output width in pixels.
+    pub width: u32,
+    /// Output height in pixels.
+    pub height: u32,
+    /// Knob values passed to `prepare`.
+    pub knobs: Vec<KnobSetting>,
+    /// Sample counts.
+    pub samples: SampleCounts,
+    /// Options passed to `init`.
+    pub init: InitOptions,
+    /// Where to write the last frame as PNG, if anywhere.
+    pub image_out: Option<PathBuf>,
+}
+
+/// A request to a worker.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "request", rename_all = "snake_case")]
+pub enum Request {
+    /// Measure one (renderer, scene, knobs) job.
+    Render(RenderJob),
+    /// Exit cleanly.
+    Exit,
+}
+
+/// A stage of a job, for progress and for saying where a job failed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Loading the plugin or the scene in the worker.
+    Load,
+    /// `init`.
+    Init,
+    /// `prepare`.
+    Prepare,
+    /// `render`.
+    Render,
+    /// `read_pixels`.
+    Readback,
+    /// `stats`.
+    Stats,
+}
+
+impl std::fmt::Display for Stage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stage::Load => "load",
+            Stage::Init => "init",
+            Stage::Prepare => "prepare",
+            Stage::Render => "render",
+            Stage::Readback => "readback",
+            Stage::Stats => "stats",
+        })
+    }
+}
+
+/// Raw timings of one render job, in nanoseconds.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RenderSamples {
+    /// Instance creation plus `init`.
+    pub init_ns: u64,
+    /// The very first `prepare` after `init`.
+    pub cold_prepare_ns: u64,
+    /// The very first frame after that.
+    pub cold_render_ns: u64,
+    /// Dry samples: `prepare` + first frame.
+    pub dry_ns: Vec<u64>,
+    /// The `prepare` part of each dry sample.
+    pub prepare_ns: Vec<u64>,
+    /// Wet samples: one frame each, in order.
+    pub wet_ns: Vec<u64>,
+    /// `read_pixels` samples.
+    pub readback_ns: Vec<u64>,
+    /// Counters after the last frame.
+    pub counters: Vec<Counter>,
+    /// Adapter and device properties from `init`.
+    pub device: Vec<Property>,
+    /// Whether the plugin's pixels were premultiplied.
+    pub premultiplied: bool,
+    /// Where the last frame was written.
+    pub image: Option<PathBuf>,
+}
+
+/// What kind of failure ended a job inside the worker.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// The plugin returned an error.
+    Error,
+    /// The plugin panicked and caught it at the boundary.
+    Panicked,
+    /// The plugin reported it does not support the input.
+    Unsupported,
+    /// The plugin's output broke its contract (wrong buffer size, NaN counter).
+    InvalidOutput,
+}
+
+/// A failure inside the worker (the worker itself survived).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// Where it happened.
+    pub stage: Stage,
+    /// What kind.
+    pub kind: FailureKind,
+    /// The message.
+    pub message: String,
+}
+
+/// A reply from a worker.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(tag = "reply", rename_all = "snake_case")]
+pub enum Reply {
+    /// The worker loaded its plugin and waits for jobs.
+    Ready,
+    /// The worker could not load its plugin.
+    LoadFailed {
+        /// Why.
+        message: String,
+    },
+    /// A job entered a stage.
+    StageStarted {
+        /// The job.
+        job: JobId,
+        /// The stage.
+        stage: Stage,
+    },
+    /// A job finished.
+    Finished {
+        /// The job.
+        job: JobId,
+        /// Samples, or where it failed.
+        result: Result<RenderSamples, Failure>,
+    },
+}

@@ -1,0 +1,389 @@
+//! The runner: hands jobs to one worker process per plugin, enforces the per-job time limit,
+//! turns deaths into statuses, restarts workers, and reports every row as it is final.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::os::unix::process::ExitStatusExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::time::{Duration, Instant};
+
+use vgpu_plugin_api::InitOptions;
+
+use crate::event::{Event, Reporter};
+use crate::load::LoadedPlugin;
+use crate::measure::{Row, Status};
+use crate::plan::{Job, SceneEntry};
+use crate::protocol::{RenderJob, Reply, Request, SampleCounts, Stage};
+
+/// Options of a run's execution.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Sample counts.
+    pub samples: SampleCounts,
+    /// Wall-clock limit of one job, worker start included.
+    pub timeout: Duration,
+    /// Options passed to each renderer's `init`.
+    pub init: InitOptions,
+    /// The results folder.
+    pub run_dir: PathBuf,
+    /// Whether the last frame of each job is written to `images/`.
+    pub save_images: bool,
+}
+
+/// A line from a worker, or the end of its output.
+enum Line {
+    Reply(Reply),
+    Garbled(String),
+    Closed,
+}
+
+/// A live worker process.
+struct Worker {
+    child: Child,
+    stdin: BufWriter<ChildStdin>,
+    replies: Receiver<Line>,
+}
+
+/// Signal number to name.
+pub fn signal_name(sig: i32) -> String {
+    let name = match sig {
+        libc::SIGSEGV => "SIGSEGV",
+        libc::SIGBUS => "SIGBUS",
+        libc::SIGILL => "SIGILL",
+        libc::SIGFPE => "SIGFPE",
+        libc::SIGABRT => "SIGABRT",
+        libc::SIGKILL => "SIGKILL",
+        libc::SIGTERM => "SIGTERM",
+        libc::SIGINT => "SIGINT",
+        libc::SIGPIPE => "SIGPIPE",
+        libc::SIGTRAP => "SIGTRAP",
+        libc::SIGSYS => "SIGSYS",
+        _ => return format!("signal {sig}"),
+    };
+    name.to_string()
+}
+
+/// The status of a worker that ended on its own.
+pub fn status_from_exit(status: ExitStatus) -> Status {
+    match (status.signal(), status.code()) {
+        (Some(libc::SIGABRT), _) => Status::Aborted,
+        (Some(sig), _) => Status::Crashed(signal_name(sig)),
+        (None, Some(code)) => Status::Exited(code),
+        (None, None) => Status::Crashed("unknown".into()),
+    }
+}
+
+impl Worker {
+    fn spawn(plugin: &Path, stderr_log: &Path) -> std::io::Result<Worker> {
+        let log = File::options().create(true).append(true).open(stderr_log)?;
+        let mut child = Command::new(std::env::current_exe()?)
+            .arg("worker")
+            .arg("--plugin-file")
+            .arg(plugin)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::from(log))
+            .spawn()?;
+        let stdout = child.stdout.take().expect("piped stdout");
+        let stdin = BufWriter::new(child.stdin.take().expect("piped stdin"));
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines() {
+                let Ok(line) = line else { break };
+                let msg = match serde_json::from_str::<Reply>(&line) {
+                    Ok(r) => Line::Reply(r),
+                    Err(_) => Line::Garbled(line),
+                };
+                if tx.send(msg).is_err() {
+                    return;
+                }
+            }
+            let _ = tx.send(Line::Closed);
+        });
+        Ok(Worker {
+            child,
+            stdin,
+            replies: rx,
+        })
+    }
+
+    fn send(&mut self, request: &Request) -> std::io::Result<()> {
+        serde_json::to_writer(&mut self.stdin, request)?;
+        self.stdin.write_all(b"\n")?;
+        self.stdin.flush()
+    }
+
+    /// Kills the process (if still alive) and reaps it.
+    fn kill(mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+
+    /// Reaps a worker whose output closed, giving it a moment to exit.
+    fn reap(mut self) -> Status {
+        let deadline = Instant::now() + Duration::from_secs(5);
+        loop {
+            match self.child.try_wait() {
+                Ok(Some(status)) => return status_from_exit(status),
+                Ok(None) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(10))
+                }
+                _ => {
+                    self.kill();
+                    return Status::Error("worker closed its channel but did not exit".into());
+                }
+            }
+        }
+    }
+}
+
+/// Why a job produced no samples, seen from the runner.
+enum Lost {
+    /// The worker is gone; the status says how.
+    Died(Status, Option<Stage>),
+    /// The worker is alive but the job failed inside it.
+    Failed(Status, Stage),
+}
+
+/// Runs jobs in order and reports each row as soon as it is final.
+pub struct Runner<'a> {
+    plugins: &'a [LoadedPlugin],
+    scenes: &'a [SceneEntry],
+    options: RunOptions,
+    scene_dir: tempfile::TempDir,
+    scene_files: HashMap<usize, PathBuf>,
+    workers: HashMap<usize, Worker>,
+}
+
+impl<'a> Runner<'a> {
+    /// A runner over the run's renderers and scenes.
+    pub fn new(
+        plugins: &'a [LoadedPlugin],
+        scenes: &'a [SceneEntry],
+        options: RunOptions,
+    ) -> std::io::Result<Self> {
+        std::fs::create_dir_all(options.run_dir.join("workers"))?;
+        if options.save_images {
+            std::fs::create_dir_all(options.run_dir.join("images"))?;
+        }
+        Ok(Runner {
+            plugins,
+            scenes,
+            options,
+            scene_dir: tempfile::Builder::new().prefix("vgpu-scenes-").tempdir()?,
+            scene_files: HashMap::new(),
+            workers: HashMap::new(),
+        })
+    }
+
+    /// The lowered scene as a file for workers (written once per scene).
+    fn scene_file(&mut self, index: usize) -> Result<PathBuf, String> {
+        if let Some(p) = self.scene_files.get(&index) {
+            return Ok(p.clone());
+        }
+        let loaded = self.scenes[index]
+            .loaded
+            .as_ref()
+            .map_err(|e| e.to_string())?;
+        let path = self.scene_dir.path().join(format!("{index}.json"));
+        let write = || -> std::io::Result<()> {
+            let mut w = BufWriter::new(File::create(&path)?);
+            serde_json::to_writer(&mut w, &loaded.scene)?;
+            w.flush()
+        };
+        write().map_err(|e| format!("cannot write scene for worker: {e}"))?;
+        self.scene_files.insert(index, path.clone());
+        Ok(path)
+    }
+
+    fn stderr_log(&self, plugin: usize) -> PathBuf {
+        let name = self.plugins[plugin]
+            .renderer
+            .as_ref()
+            .map(|r| r.name.to_string())
+            .unwrap_or_else(|| "plugin".into());
+        let safe: String = name
+            .chars()
+            .map(|c| {
+                if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                    c
+                } else {
+                    '_'
+                }
+            })
+            .collect();
+        self.options
+            .run_dir
+            .join("workers")
+            .join(format!("{safe}-{plugin}.stderr.log"))
+    }
+
+    /// A ready worker for `plugin`, started if needed.
+    fn worker(&mut self, plugin: usize) -> Result<&mut Worker, Lost> {
+        if !self.workers.contains_key(&plugin) {
+            let log = self.stderr_log(plugin);
+            let w = Worker::spawn(&self.plugins[plugin].path, &log).map_err(|e| {
+                Lost::Died(
+                    Status::Error(format!("cannot start worker: {e}")),
+                    Some(Stage::Load),
+                )
+            })?;
+            match w.replies.recv_timeout(self.options.timeout) {
+                Ok(Line::Reply(Reply::Ready)) => {}
+                Ok(Line::Reply(Reply::LoadFailed { message })) => {
+                    w.kill();
+                    return Err(Lost::Died(Status::Error(message), Some(Stage::Load)));
+                }
+                Ok(Line::Closed) => return Err(Lost::Died(w.reap(), Some(Stage::Load))),
+                Ok(_) => {
+                    w.kill();
+                    return Err(Lost::Died(
+                        Status::Error("worker protocol error at start".into()),
+                        Some(Stage::Load),
+                    ));
+                }
+                Err(_) => {
+                    w.kill();
+                    return Err(Lost::Died(
+                        Status::TimedOut(self.options.timeout.as_secs()),
+                        Some(Stage::Load),
+                    ));
+                }
+            }
+            self.workers.insert(plugin, w);
+        }
+        Ok(self.workers.get_mut(&plugin).expect("just inserted"))
+    }
+
+    fn execute(&mut self, job: &Job) -> Result<crate::protocol::RenderSamples, Lost> {
+        let scene_file = self
+            .scene_file(job.scene)
+            .map_err(|m| Lost::Failed(Status::Error(m), Stage::Load))?;
+        let image_out = self.options.save_images.then(|| self.image_path(job));
+        if let Some(parent) = image_out.as_ref().and_then(|p| p.parent()) {
+            let _ = std::fs::create_dir_all(parent);
+        }
+        let request = Request::Render(RenderJob {
+            job: job.label.job,
+            scene_file,
+            width: job.label.width,
+            height: job.label.height,
+            knobs: job.knobs.clone(),
+            samples: self.options.samples,
+            init: self.options.init.clone(),
+            image_out,
+        });
+        let timeout = self.options.timeout;
+        let started = Instant::now();
+        let worker = self.worker(job.plugin)?;
+        if worker.send(&request).is_err() {
+            let w = self.workers.remove(&job.plugin).expect("worker present");
+            return Err(Lost::Died(w.reap(), Some(Stage::Load)));
+        }
+        let mut stage = None;
+        loop {
+            let left = timeout.saturating_sub(started.elapsed());
+            let worker = self.workers.get_mut(&job.plugin).expect("worker present");
+            match worker.replies.recv_timeout(left) {
+                Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
+                Ok(Line::Reply(Reply::Finished { result, .. })) => {
+                    return result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
+                }
+                Ok(Line::Reply(_)) => {}
+                Ok(Line::Garbled(line)) => {
+                    let w = self.workers.remove(&job.plugin).expect("worker present");
+                    w.kill();
+                    let shown: String = line.chars().take(80).collect();
+                    return Err(Lost::Died(
+                        Status::Error(format!("worker protocol corrupted: `{shown}`")),
+                        stage,
+                    ));
+                }
+                Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
+                    let w = self.workers.remove(&job.plugin).expect("worker present");
+                    return Err(Lost::Died(w.reap(), stage));
+                }
+                Err(RecvTimeoutError::Timeout) => {
+                    let w = self.workers.remove(&job.plugin).expect("worker present");
+                    w.kill();
+                    return Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
+                }
+            }
+        }
+    }
+
+    fn image_path(&self, job: &Job) -> PathBuf {
+        let scene = job.label.scene.replace(['/', '\\'], "__");
+        let stem = scene.trim_end_matches(".svgz").trim_end_matches(".svg");
+        self.options
+            .run_dir
+            .join("images")
+            .join(&job.label.plugin)
+            .join(format!("{stem}.png"))
+    }
+
+    /// Runs every job; returns the rows in job order.
+    pub fn run(&mut self, jobs: &[Job], reporter: &mut dyn Reporter) -> Vec<Row> {
+        let run_dir = self.options.run_dir.clone();
+        reporter.event(&Event::RunStarted {
+            run_dir: &run_dir,
+            jobs: jobs.len(),
+        });
+        let mut rows = Vec::with_capacity(jobs.len());
+        for job in jobs {
+            reporter.event(&Event::JobStarted {
+                job: job.label.job,
+                title: format!("{} / {}", job.label.plugin, job.label.scene),
+            });
+            let mut row = match &job.settled {
+                Some(status) => Row::failed(job.label.clone(), status, None),
+                None => match self.execute(job) {
+                    Ok(mut samples) => {
+                        let image = samples.image.take().map(|p| {
+                            p.strip_prefix(&run_dir)
+                                .unwrap_or(&p)
+                                .to_string_lossy()
+                                .into_owned()
+                        });
+                        Row::measured(job.label.clone(), samples, image)
+                    }
+                    Err(Lost::Failed(status, stage)) => {
+                        Row::failed(job.label.clone(), &status, Some(stage))
+                    }
+                    Err(Lost::Died(status, stage)) => {
+                        reporter.event(&Event::WorkerLost {
+                            plugin: &job.label.plugin,
+                            reason: format!(
+                                "{status} (job {}, {})",
+                                job.label.job, job.label.scene
+                            ),
+                        });
+                        Row::failed(job.label.clone(), &status, stage)
+                    }
+                },
+            };
+            if let Ok(s) = &self.scenes[job.scene].loaded {
+                row.parse_ns = Some(s.parse_ns);
+                row.lower_ns = Some(s.lower_ns);
+            }
+            reporter.event(&Event::JobFinished { row: &row });
+            rows.push(row);
+        }
+        for (_, mut w) in self.workers.drain() {
+            let _ = w.send(&Request::Exit);
+            let deadline = Instant::now() + Duration::from_secs(2);
+            while Instant::now() < deadline {
+                if let Ok(Some(_)) = w.child.try_wait() {
+                    break;
+                }
+                std::thread::sleep(Duration::from_millis(5));
+            }
+            w.kill();
+        }
+        reporter.event(&Event::RunFinished { rows: &rows });
+        rows
+    }
+}

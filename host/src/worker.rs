@@ -1,0 +1,243 @@
+//! The worker: the child process that loads one plugin and measures jobs for the runner.
+//!
+//! It knows nothing of reporting: it takes samples and sends them back raw.
+
+use std::fs::File;
+use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::os::fd::FromRawFd;
+use std::path::Path;
+use std::time::Instant;
+
+use abi_stable::std_types::{RResult, RSlice};
+use vgpu_plugin_api::{ErrorKind, Pixels, PluginError, PluginModuleRef, RendererBox, Scene};
+
+use crate::load;
+use crate::protocol::{Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Stage};
+
+/// Takes the process's stdout for the protocol and points fd 1 at stderr, so a plugin that
+/// prints cannot corrupt the channel.
+fn take_protocol_channel() -> std::io::Result<File> {
+    // SAFETY: plain descriptor calls on fds this process owns; the new fd is owned by the File.
+    unsafe {
+        let fd = libc::fcntl(1, libc::F_DUPFD_CLOEXEC, 3);
+        if fd < 0 || libc::dup2(2, 1) < 0 {
+            return Err(std::io::Error::last_os_error());
+        }
+        Ok(File::from_raw_fd(fd))
+    }
+}
+
+struct Channel(BufWriter<File>);
+
+impl Channel {
+    fn send(&mut self, reply: &Reply) {
+        // The runner treats a broken channel as a dead worker; nothing to do here.
+        let _ = serde_json::to_writer(&mut self.0, reply);
+        let _ = self.0.write_all(b"\n");
+        let _ = self.0.flush();
+    }
+}
+
+/// Entry point of `host worker`.
+pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
+    let mut channel = Channel(BufWriter::new(take_protocol_channel()?));
+    let module = match load::open_module(plugin_file) {
+        Ok(m) => m,
+        Err(e) => {
+            channel.send(&Reply::LoadFailed {
+                message: e.to_string(),
+            });
+            return Ok(());
+        }
+    };
+    channel.send(&Reply::Ready);
+    let stdin = std::io::stdin();
+    for line in stdin.lock().lines() {
+        let line = line?;
+        if line.trim().is_empty() {
+            continue;
+        }
+        let request: Request = serde_json::from_str(&line)?;
+        match request {
+            Request::Exit => break,
+            Request::Render(job) => {
+                let id = job.job;
+                let result = render_job(module, &job, &mut |stage| {
+                    channel.send(&Reply::StageStarted { job: id, stage })
+                });
+                channel.send(&Reply::Finished { job: id, result });
+            }
+        }
+    }
+    Ok(())
+}
+
+fn failure(stage: Stage, e: PluginError) -> Failure {
+    let kind = match e.kind {
+        ErrorKind::PANIC => FailureKind::Panicked,
+        ErrorKind::UNSUPPORTED => FailureKind::Unsupported,
+        _ => FailureKind::Error,
+    };
+    Failure {
+        stage,
+        kind,
+        message: e.message.into(),
+    }
+}
+
+fn check<T>(stage: Stage, r: RResult<T, PluginError>) -> Result<T, Failure> {
+    r.into_result().map_err(|e| failure(stage, e))
+}
+
+fn invalid(stage: Stage, message: String) -> Failure {
+    Failure {
+        stage,
+        kind: FailureKind::InvalidOutput,
+        message,
+    }
+}
+
+fn nanos(t: Instant) -> u64 {
+    t.elapsed().as_nanos() as u64
+}
+
+/// Measures one job: init, cold frame, dry samples, wet samples, readback, counters.
+pub fn render_job(
+    module: PluginModuleRef,
+    job: &RenderJob,
+    stage: &mut dyn FnMut(Stage),
+) -> Result<RenderSamples, Failure> {
+    stage(Stage::Load);
+    let scene = read_scene(&job.scene_file).map_err(|m| Failure {
+        stage: Stage::Load,
+        kind: FailureKind::Error,
+        message: m,
+    })?;
+    stage(Stage::Init);
+    let t = Instant::now();
+    let mut r: RendererBox = load::new_renderer(module)
+        .map_err(|e| Failure {
+            stage: Stage::Init,
+            kind: FailureKind::Error,
+            message: e.to_string(),
+        })?
+        .ok_or_else(|| invalid(Stage::Init, "plugin has no renderer".into()))?;
+    let device = check(Stage::Init, r.init(&job.init))?;
+    let init_ns = nanos(t);
+    let knobs = RSlice::from_slice(&job.knobs);
+    let (w, h) = (job.width, job.height);
+
+    stage(Stage::Prepare);
+    let t = Instant::now();
+    check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
+    let cold_prepare_ns = nanos(t);
+    stage(Stage::Render);
+    let t = Instant::now();
+    check(Stage::Render, r.render())?;
+    let cold_render_ns = nanos(t);
+
+    let n = job.samples;
+    let mut dry_ns = Vec::with_capacity(n.dry);
+    let mut prepare_ns = Vec::with_capacity(n.dry);
+    stage(Stage::Prepare);
+    for _ in 0..n.dry {
+        let t0 = Instant::now();
+        check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
+        let t1 = Instant::now();
+        check(Stage::Render, r.render())?;
+        let t2 = Instant::now();
+        prepare_ns.push((t1 - t0).as_nanos() as u64);
+        dry_ns.push((t2 - t0).as_nanos() as u64);
+    }
+    stage(Stage::Render);
+    for _ in 0..n.warmup {
+        check(Stage::Render, r.render())?;
+    }
+    let mut wet_ns = Vec::with_capacity(n.wet);
+    for _ in 0..n.wet {
+        let t = Instant::now();
+        check(Stage::Render, r.render())?;
+        wet_ns.push(nanos(t));
+    }
+    stage(Stage::Readback);
+    let mut readback_ns = Vec::with_capacity(n.readback);
+    let mut pixels = None;
+    for _ in 0..n.readback.max(1) {
+        let t = Instant::now();
+        let p = check(Stage::Readback, r.read_pixels())?;
+        readback_ns.push(nanos(t));
+        pixels = Some(p);
+    }
+    let pixels = pixels.expect("at least one readback");
+    validate_pixels(&pixels, w, h)?;
+    stage(Stage::Stats);
+    let counters: Vec<_> = check(Stage::Stats, r.stats())?.into_iter().collect();
+    for c in &counters {
+        if !c.value.is_finite() || c.value < 0.0 {
+            return Err(invalid(
+                Stage::Stats,
+                format!("counter `{}` is {}", c.name, c.value),
+            ));
+        }
+    }
+    let image = match &job.image_out {
+        Some(path) => {
+            write_png(path, &pixels).map_err(|e| Failure {
+                stage: Stage::Readback,
+                kind: FailureKind::Error,
+                message: format!("cannot write {}: {e}", path.display()),
+            })?;
+            Some(path.clone())
+        }
+        None => None,
+    };
+    Ok(RenderSamples {
+        init_ns,
+        cold_prepare_ns,
+        cold_render_ns,
+        dry_ns,
+        prepare_ns,
+        wet_ns,
+        readback_ns,
+        counters,
+        device: device.into_iter().collect(),
+        premultiplied: pixels.premultiplied,
+        image,
+    })
+}
+
+fn read_scene(path: &Path) -> Result<Scene, String> {
+    let file =
+        File::open(path).map_err(|e| format!("cannot open scene {}: {e}", path.display()))?;
+    serde_json::from_reader(BufReader::new(file))
+        .map_err(|e| format!("cannot read scene {}: {e}", path.display()))
+}
+
+fn validate_pixels(p: &Pixels, w: u32, h: u32) -> Result<(), Failure> {
+    let expected = w as usize * h as usize * 4;
+    if p.width != w || p.height != h {
+        return Err(invalid(
+            Stage::Readback,
+            format!("frame is {}x{}, expected {w}x{h}", p.width, p.height),
+        ));
+    }
+    if p.data.len() != expected {
+        return Err(invalid(
+            Stage::Readback,
+            format!(
+                "pixel buffer is {} bytes, expected {expected} for {w}x{h} RGBA8",
+                p.data.len()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Writes a frame as straight-alpha RGBA PNG.
+pub fn write_png(path: &Path, p: &Pixels) -> std::io::Result<()> {
+    let mut data = p.data.to_vec();
+    if p.premultiplied {
+        crate::analyze::unpremultiply(&mut data);
+    }
+    crate::report::write_rgba_png(path, p.width, p.height, &data)
+}

@@ -1,0 +1,146 @@
+//! The resvg renderer plugin: resvg 0.50 on the CPU, reading the SVG source itself.
+//!
+//! `prepare` parses the SVG with usvg and allocates the pixmap; `render` clears it and draws
+//! the tree; `read_pixels` copies it out (premultiplied RGBA8).
+//!
+//! # Knobs
+//! - `anti_alias` (on/off, default on): off forces `shape-rendering="crispEdges"` everywhere.
+//!
+//! # Limitations
+//! Text needs fonts: the ones named in `InitOptions::font_dirs` and, if asked, the system's.
+
+use std::sync::Arc;
+
+use vgpu_plugin_api::{
+    knob, Counter, Features, InitOptions, KnobKind, KnobSetting, KnobSpec, KnobValue, Pixels,
+    PluginError, Property, RendererInfo, RendererKind, RendererPlugin, Scene, SceneInput,
+};
+
+/// resvg behind the renderer interface.
+#[derive(Default)]
+pub struct ResvgRenderer {
+    fontdb: Option<Arc<usvg::fontdb::Database>>,
+    frame: Option<Frame>,
+}
+
+struct Frame {
+    tree: usvg::Tree,
+    pixmap: resvg::tiny_skia::Pixmap,
+    transform: resvg::tiny_skia::Transform,
+    frames: u64,
+}
+
+impl RendererPlugin for ResvgRenderer {
+    fn info(&self) -> RendererInfo {
+        RendererInfo {
+            name: "resvg".into(),
+            version: "0.50.0".into(),
+            kind: RendererKind::CPU,
+            input: SceneInput::SVG,
+            features: Features::all(),
+            knobs: vec![KnobSpec {
+                name: "anti_alias".into(),
+                doc: "anti-aliased edges (off = crispEdges everywhere)".into(),
+                kind: KnobKind::Bool { default: true },
+            }]
+            .into(),
+        }
+    }
+
+    fn init(&mut self, options: &InitOptions) -> Result<Vec<Property>, PluginError> {
+        let mut db = usvg::fontdb::Database::new();
+        if options.system_fonts {
+            db.load_system_fonts();
+        }
+        for dir in options.font_dirs.iter() {
+            db.load_fonts_dir(dir.as_str());
+        }
+        let faces = db.len();
+        self.fontdb = Some(Arc::new(db));
+        Ok(vec![
+            Property::new("device", "cpu (tiny-skia)"),
+            Property::new("fonts", faces.to_string()),
+        ])
+    }
+
+    fn prepare(
+        &mut self,
+        scene: &Scene,
+        width: u32,
+        height: u32,
+        knobs: &[KnobSetting],
+    ) -> Result<(), PluginError> {
+        let fontdb = self
+            .fontdb
+            .clone()
+            .ok_or_else(|| PluginError::internal("prepare called before init"))?;
+        let anti_alias = !matches!(knob(knobs, "anti_alias"), Some(KnobValue::Bool(false)));
+        let options = usvg::Options {
+            resources_dir: Some(scene.base_dir.as_str().into()),
+            fontdb,
+            shape_rendering: if anti_alias {
+                usvg::ShapeRendering::GeometricPrecision
+            } else {
+                usvg::ShapeRendering::CrispEdges
+            },
+            style_sheet: (!anti_alias)
+                .then(|| "* { shape-rendering: crispEdges !important }".to_string()),
+            ..usvg::Options::default()
+        };
+        let tree = usvg::Tree::from_data(scene.svg.as_slice(), &options)
+            .map_err(|e| PluginError::invalid_input(format!("usvg: {e}")))?;
+        let pixmap = resvg::tiny_skia::Pixmap::new(width, height).ok_or_else(|| {
+            PluginError::invalid_input(format!("cannot allocate a {width}x{height} pixmap"))
+        })?;
+        let size = tree.size();
+        let transform = resvg::tiny_skia::Transform::from_scale(
+            width as f32 / size.width(),
+            height as f32 / size.height(),
+        );
+        self.frame = Some(Frame {
+            tree,
+            pixmap,
+            transform,
+            frames: 0,
+        });
+        Ok(())
+    }
+
+    fn render(&mut self) -> Result<(), PluginError> {
+        let f = self
+            .frame
+            .as_mut()
+            .ok_or_else(|| PluginError::internal("render called before prepare"))?;
+        f.pixmap.fill(resvg::tiny_skia::Color::TRANSPARENT);
+        resvg::render(&f.tree, f.transform, &mut f.pixmap.as_mut());
+        f.frames += 1;
+        Ok(())
+    }
+
+    fn read_pixels(&mut self) -> Result<Pixels, PluginError> {
+        let f = self
+            .frame
+            .as_ref()
+            .ok_or_else(|| PluginError::internal("read_pixels called before prepare"))?;
+        Ok(Pixels {
+            width: f.pixmap.width(),
+            height: f.pixmap.height(),
+            premultiplied: true,
+            data: f.pixmap.data().to_vec().into(),
+        })
+    }
+
+    fn stats(&self) -> Vec<Counter> {
+        match &self.frame {
+            Some(f) => vec![
+                Counter::new("frames", f.frames as f64),
+                Counter::new("pixmap_bytes", f.pixmap.data().len() as f64),
+            ],
+            None => vec![],
+        }
+    }
+}
+
+vgpu_plugin_api::export_plugin! {
+    renderer: ResvgRenderer::default(),
+}

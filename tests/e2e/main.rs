@@ -1,0 +1,7 @@
+//! End-to-end tests: build the workspace's plugins, drive the `host` binary, read its files.
+
+mod support;
+
+mod list;
+mod overhead;
+mod run;

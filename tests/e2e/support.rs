@@ -1,0 +1,175 @@
+//! Helpers for driving `host`: locate (and if needed build) the binary and plugins, run
+//! commands, read result folders.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+/// The workspace root.
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+}
+
+/// The `host` binary under test.
+pub fn host_bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_host"))
+}
+
+/// The folder the host and the plugins are built into.
+pub fn target_dir() -> PathBuf {
+    host_bin().parent().unwrap().to_path_buf()
+}
+
+/// Builds every workspace plugin once (a no-op when the README's build already ran).
+pub fn ensure_plugins() {
+    static BUILT: OnceLock<()> = OnceLock::new();
+    BUILT.get_or_init(|| {
+        let needed = ["libvgpu_resvg.so", "libvgpu_fixture_null.so"];
+        if needed.iter().all(|n| target_dir().join(n).is_file()) {
+            return;
+        }
+        let mut cmd = Command::new(env!("CARGO"));
+        cmd.args(["build", "--workspace"]).current_dir(root());
+        if !cfg!(debug_assertions) {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("run cargo build");
+        assert!(status.success(), "cargo build --workspace failed");
+    });
+}
+
+/// A plugin built into the target folder.
+pub fn plugin_file(name: &str) -> PathBuf {
+    ensure_plugins();
+    let p = target_dir().join(format!("lib{name}.so"));
+    assert!(p.is_file(), "{} missing", p.display());
+    p
+}
+
+/// The result of one `host` invocation.
+pub struct Run {
+    pub output: Output,
+}
+
+impl Run {
+    pub fn stdout(&self) -> String {
+        String::from_utf8_lossy(&self.output.stdout).into_owned()
+    }
+    pub fn stderr(&self) -> String {
+        String::from_utf8_lossy(&self.output.stderr).into_owned()
+    }
+    pub fn code(&self) -> Option<i32> {
+        self.output.status.code()
+    }
+    /// Asserts exit 0 and returns stdout.
+    pub fn ok(&self) -> String {
+        assert_eq!(
+            self.code(),
+            Some(0),
+            "host failed\nstdout:\n{}\nstderr:\n{}",
+            self.stdout(),
+            self.stderr()
+        );
+        self.stdout()
+    }
+}
+
+/// Runs `host` with `args`, plugin search limited to the workspace plus `plugin_path`.
+pub fn host(args: &[&str], plugin_path: Option<&Path>) -> Run {
+    ensure_plugins();
+    let mut cmd = Command::new(host_bin());
+    cmd.args(args).current_dir(root());
+    match plugin_path {
+        Some(p) => cmd.env("VGPU_PLUGIN_PATH", p),
+        None => cmd.env_remove("VGPU_PLUGIN_PATH"),
+    };
+    Run {
+        output: cmd.output().expect("run host"),
+    }
+}
+
+/// The single run folder created under `out`.
+pub fn only_run_dir(out: &Path) -> PathBuf {
+    let dirs: Vec<PathBuf> = std::fs::read_dir(out)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_dir())
+        .collect();
+    assert_eq!(dirs.len(), 1, "expected one run folder in {}: {dirs:?}", out.display());
+    dirs[0].clone()
+}
+
+/// Every line of `measurements.jsonl`, parsed.
+pub fn rows(run_dir: &Path) -> Vec<serde_json::Value> {
+    let text = std::fs::read_to_string(run_dir.join("measurements.jsonl")).unwrap();
+    text.lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("bad row {l}: {e}")))
+        .collect()
+}
+
+/// A scratch folder of scenes: copies of built-in assets plus hand-written files.
+pub fn scene_dir(assets: &[&str], extra: &[(&str, &[u8])]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for a in assets {
+        std::fs::copy(root().join("assets").join(a), dir.path().join(a)).unwrap();
+    }
+    for (name, data) in extra {
+        std::fs::write(dir.path().join(name), data).unwrap();
+    }
+    dir
+}
+
+/// Builds, once, a copy of the null fixture against plugin-api with its version changed to
+/// 0.2.0: a plugin "built against a different plugin-api version". Cached in target/.
+pub fn old_abi_plugin() -> PathBuf {
+    static BUILT: OnceLock<PathBuf> = OnceLock::new();
+    BUILT
+        .get_or_init(|| {
+            let base = root().join("target/abi-fixture");
+            let project = base.join("project");
+            let api = project.join("plugin-api");
+            let plugin = project.join("plugin");
+            std::fs::create_dir_all(api.join("src")).unwrap();
+            std::fs::create_dir_all(plugin.join("src")).unwrap();
+            for entry in std::fs::read_dir(root().join("plugin-api/src")).unwrap() {
+                let p = entry.unwrap().path();
+                std::fs::copy(&p, api.join("src").join(p.file_name().unwrap())).unwrap();
+            }
+            let manifest = std::fs::read_to_string(root().join("plugin-api/Cargo.toml")).unwrap();
+            let manifest = manifest
+                .replace("version = \"0.1.0\"", "version = \"0.2.0\"")
+                .replace("edition.workspace = true", "edition = \"2021\"")
+                .replace("license.workspace = true", "")
+                .replace("[lints]\nworkspace = true", "");
+            std::fs::write(api.join("Cargo.toml"), manifest).unwrap();
+            std::fs::copy(
+                root().join("tests/fixtures/null/src/lib.rs"),
+                plugin.join("src/lib.rs"),
+            )
+            .unwrap();
+            std::fs::write(
+                plugin.join("Cargo.toml"),
+                "[package]\nname = \"vgpu-fixture-old-abi\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\
+                 [lib]\ncrate-type = [\"cdylib\"]\n[dependencies]\n\
+                 vgpu-plugin-api = { path = \"../plugin-api\" }\nabi_stable = \"0.11.3\"\n",
+            )
+            .unwrap();
+            std::fs::write(
+                project.join("Cargo.toml"),
+                "[workspace]\nresolver = \"2\"\nmembers = [\"plugin-api\", \"plugin\"]\n",
+            )
+            .unwrap();
+            // Same dependency versions as the workspace, resolved without the network.
+            std::fs::copy(root().join("Cargo.lock"), project.join("Cargo.lock")).unwrap();
+            let status = Command::new(env!("CARGO"))
+                .args(["build", "--release", "--offline"])
+                .current_dir(&project)
+                .env("CARGO_TARGET_DIR", base.join("target"))
+                .env_remove("RUSTFLAGS")
+                .status()
+                .expect("run cargo");
+            assert!(status.success(), "building the old-ABI fixture failed");
+            base.join("target/release/libvgpu_fixture_old_abi.so")
+        })
+        .clone()
+}
