@@ -87,8 +87,10 @@ fn worker_round(
         init: Default::default(),
         run_dir: dir.path().to_path_buf(),
         save_images: false,
+        memory_limit: None,
+        interrupt: Default::default(),
     };
-    let rows = Runner::new(plugins, scenes, options)?.run(&jobs, &mut Silent);
+    let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
     let row = &rows[0];
     match &row.wet {
         Some(e) if row.is_ok() => Ok(e.median),
@@ -139,8 +141,8 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
     let scenes = plan::load_scenes(
         &[(name.clone(), scene_path.clone())],
         &SceneOptions {
-            font_dirs: vec![],
             system_fonts: true,
+            ..SceneOptions::default()
         },
     );
     let loaded = scenes[0]

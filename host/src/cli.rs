@@ -2,10 +2,13 @@
 //! pipeline's objects.
 
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
+use serde::{Deserialize, Serialize};
 use vgpu_plugin_api::{InitOptions, Property};
 
 use crate::discover::{self, DiscoverOptions};
@@ -14,7 +17,7 @@ use crate::load::{Registry, Role};
 use crate::machine::MachineInfo;
 use crate::plan::{self, PlanOptions};
 use crate::protocol::SampleCounts;
-use crate::report::{FileReporter, PluginRecord, RunInfo, SceneRecord, TerminalReporter};
+use crate::report::{self, FileReporter, PluginRecord, RunInfo, SceneRecord, TerminalReporter};
 use crate::runner::{RunOptions, Runner};
 use crate::scene::SceneOptions;
 
@@ -66,7 +69,7 @@ pub struct ListArgs {
 }
 
 /// Scene selection shared by commands.
-#[derive(Debug, Args, Clone)]
+#[derive(Debug, Args, Clone, Serialize, Deserialize)]
 pub struct SceneArgs {
     /// SVG file or folder of SVGs (searched recursively; repeatable). Default: the built-in
     /// assets/.
@@ -78,10 +81,13 @@ pub struct SceneArgs {
     /// Do not load the system's fonts.
     #[arg(long)]
     pub no_system_fonts: bool,
+    /// Folder (besides each scene's own) that `<image href>` may read from (repeatable).
+    #[arg(long = "resources", value_name = "DIR")]
+    pub resource_roots: Vec<PathBuf>,
 }
 
 /// `host run`.
-#[derive(Debug, Args)]
+#[derive(Debug, Args, Clone, Serialize, Deserialize)]
 pub struct RunArgs {
     /// Renderer to run, by name or by path to its file (repeatable). Default: every renderer
     /// found.
@@ -114,6 +120,64 @@ pub struct RunArgs {
     /// Do not write each job's last frame to images/.
     #[arg(long)]
     pub no_images: bool,
+    /// Resident memory one worker may use before it is killed: `512M`, `4G`, `50%` of the
+    /// machine's memory, or `off`.
+    #[arg(long, default_value = "50%", value_parser = parse_memory)]
+    pub memory_limit: MemoryLimit,
+    /// Finish an interrupted run in its folder: jobs already recorded are kept, the rest run
+    /// with the options the run started with (other options are ignored).
+    #[arg(long, value_name = "RUN_DIR")]
+    #[serde(skip)]
+    pub resume: Option<PathBuf>,
+}
+
+/// A worker memory limit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum MemoryLimit {
+    /// No limit.
+    Off,
+    /// Bytes.
+    Bytes(u64),
+    /// A fraction of the machine's memory.
+    Fraction(f64),
+}
+
+impl MemoryLimit {
+    /// The limit in bytes on this machine.
+    pub fn bytes(self, machine_memory: u64) -> Option<u64> {
+        match self {
+            MemoryLimit::Off => None,
+            MemoryLimit::Bytes(b) => Some(b),
+            MemoryLimit::Fraction(f) => Some((machine_memory as f64 * f) as u64),
+        }
+    }
+}
+
+fn parse_memory(s: &str) -> Result<MemoryLimit, String> {
+    let t = s.trim();
+    if t.eq_ignore_ascii_case("off") || t.eq_ignore_ascii_case("none") {
+        return Ok(MemoryLimit::Off);
+    }
+    let bad = || format!("`{s}` is not a size (examples: 512M, 4G, 50%, off)");
+    if let Some(p) = t.strip_suffix('%') {
+        let v: f64 = p.parse().map_err(|_| bad())?;
+        return if v > 0.0 && v <= 100.0 {
+            Ok(MemoryLimit::Fraction(v / 100.0))
+        } else {
+            Err(bad())
+        };
+    }
+    let (num, mult) = match t.char_indices().last().map(|(_, c)| c.to_ascii_uppercase()) {
+        Some('K') => (&t[..t.len() - 1], 1u64 << 10),
+        Some('M') => (&t[..t.len() - 1], 1 << 20),
+        Some('G') => (&t[..t.len() - 1], 1 << 30),
+        _ => (t, 1),
+    };
+    let v: f64 = num.parse().map_err(|_| bad())?;
+    if v <= 0.0 || !v.is_finite() {
+        return Err(bad());
+    }
+    Ok(MemoryLimit::Bytes((v * mult as f64) as u64))
 }
 
 /// `host scenes`.
@@ -156,6 +220,9 @@ pub struct WorkerArgs {
     /// The plugin file to load.
     #[arg(long)]
     pub plugin_file: PathBuf,
+    /// Only load the plugin and print what it provides.
+    #[arg(long)]
+    pub probe: bool,
 }
 
 fn parse_knob(s: &str) -> Result<(String, String), String> {
@@ -215,6 +282,7 @@ impl SceneArgs {
         SceneOptions {
             font_dirs: self.font_dirs.clone(),
             system_fonts: !self.no_system_fonts,
+            resource_roots: self.resource_roots.clone(),
         }
     }
 
@@ -239,6 +307,7 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Run(args) => run(&cli.plugins, &args),
         Commands::Scenes(args) => scenes(&args),
         Commands::BenchOverhead(args) => crate::bench::overhead(&cli.plugins, &args),
+        Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
     }
 }
@@ -402,7 +471,36 @@ pub fn create_run_dir(out: &Path) -> Result<(String, PathBuf)> {
     bail!("cannot find a free run folder name in {}", out.display())
 }
 
-fn run(plugin_args: &PluginArgs, args: &RunArgs) -> Result<()> {
+/// Reads `run.json` of a run folder.
+fn read_run_info(dir: &Path) -> Result<RunInfo> {
+    let path = dir.join("run.json");
+    let text = std::fs::read_to_string(&path)
+        .with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&text)
+        .with_context(|| format!("{} is not a vgpu-bench run.json", path.display()))
+}
+
+fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
+    let resumed = match &given.resume {
+        Some(dir) => {
+            let info = read_run_info(dir)?;
+            let mut args: RunArgs = serde_json::from_value(info.args.clone())
+                .with_context(|| format!("{}: run.json has no usable options", dir.display()))?;
+            // The same plugin files as before, whatever the search path says now.
+            args.plugins = info
+                .plugins
+                .iter()
+                .map(|p| p.path.display().to_string())
+                .collect();
+            Some((dir.clone(), info, args))
+        }
+        None => None,
+    };
+    let args: RunArgs = resumed
+        .as_ref()
+        .map(|(_, _, a)| a.clone())
+        .unwrap_or_else(|| given.clone());
+    let args = &args;
     let reg = plugin_args.registry(&args.plugins);
     for r in &reg.refused {
         // Refusals matter when the user named that file; otherwise `host list` shows them.
@@ -414,9 +512,10 @@ fn run(plugin_args: &PluginArgs, args: &RunArgs) -> Result<()> {
     if renderers.is_empty() {
         bail!("no renderer plugins found (build them with `cargo build --release --workspace`, or see `host list`)");
     }
-    let files = plan::scene_files(&args.scenes.roots()?);
+    let roots = args.scenes.roots()?;
+    let files = plan::scene_files(&roots);
     if files.is_empty() {
-        bail!("no .svg files in {:?}", args.scenes.roots()?);
+        bail!("no .svg files in {roots:?}");
     }
     let scenes = plan::load_scenes(&files, &args.scenes.options());
     for s in &scenes {
@@ -429,8 +528,112 @@ fn run(plugin_args: &PluginArgs, args: &RunArgs) -> Result<()> {
         knobs: args.knobs.clone(),
     };
     let jobs = plan::plan(&renderers, &scenes, &plan_options)?;
-    let (run_id, run_dir) = create_run_dir(&args.out)?;
-    let mut info = RunInfo {
+    let machine = MachineInfo::collect();
+    let memory_limit = args.memory_limit.bytes(machine.memory_bytes);
+    let (run_dir, mut info, done) = match resumed {
+        Some((dir, mut info, _)) => {
+            let done = report::read_rows(&dir.join("measurements.jsonl"))?;
+            for row in &done {
+                let same = jobs.get(row.label.job.0 as usize).is_some_and(|j| {
+                    j.label.plugin == row.label.plugin
+                        && j.label.scene == row.label.scene
+                        && j.label.knobs == row.label.knobs
+                });
+                if !same {
+                    bail!(
+                        "cannot resume {}: job {} ({} / {}) is not in the plan any more (assets or plugins changed)",
+                        dir.display(),
+                        row.label.job,
+                        row.label.plugin,
+                        row.label.scene
+                    );
+                }
+            }
+            info.state = "running".into();
+            eprintln!(
+                "host: resuming {}: {} of {} jobs already recorded",
+                dir.display(),
+                done.len(),
+                jobs.len()
+            );
+            (dir, info, done)
+        }
+        None => {
+            let (run_id, run_dir) = create_run_dir(&args.out)?;
+            let info = new_run_info(run_id, args, machine, &renderers, &scenes)?;
+            (run_dir, info, Vec::new())
+        }
+    };
+    info.write(&run_dir)?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    {
+        let flag = interrupt.clone();
+        // A second Ctrl-C while the first is being handled ends the host at once.
+        let _ = ctrlc::set_handler(move || {
+            if flag.swap(true, Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+    }
+    let options = RunOptions {
+        samples: SampleCounts {
+            dry: args.dry,
+            warmup: args.warmup,
+            wet: args.frames.max(1),
+            readback: 5,
+        },
+        timeout: Duration::from_secs(args.timeout.max(1)),
+        init: args.scenes.init_options(),
+        run_dir: run_dir.clone(),
+        save_images: !args.no_images,
+        memory_limit,
+        interrupt,
+    };
+    let mut files_out = FileReporter::resume(&run_dir, &done)?;
+    let mut terminal = TerminalReporter::new();
+    let (rows, interrupted) = {
+        let mut runner = Runner::new(&renderers, &scenes, options)?;
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        runner.run(&jobs, done, &mut fan)
+    };
+    for p in info.plugins.iter_mut() {
+        if let Some(row) = rows
+            .iter()
+            .find(|r| r.label.plugin == p.name && !r.device.is_empty())
+        {
+            p.device = row.device.clone();
+        }
+    }
+    info.state = if interrupted {
+        "interrupted"
+    } else {
+        "complete"
+    }
+    .into();
+    info.finished = Some(chrono::Utc::now().to_rfc3339());
+    info.write(&run_dir)?;
+    if let Some(e) = files_out.error {
+        bail!("results in {} are incomplete: {e}", run_dir.display());
+    }
+    println!("results: {}", run_dir.display());
+    if interrupted {
+        eprintln!(
+            "host: run interrupted; finish it with: host run --resume {}",
+            run_dir.display()
+        );
+        std::process::exit(130);
+    }
+    Ok(())
+}
+
+fn new_run_info(
+    run_id: String,
+    args: &RunArgs,
+    machine: MachineInfo,
+    renderers: &[crate::load::LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+) -> Result<RunInfo> {
+    Ok(RunInfo {
         run_id,
         state: "running".into(),
         host_version: crate::HOST_VERSION.into(),
@@ -439,7 +642,8 @@ fn run(plugin_args: &PluginArgs, args: &RunArgs) -> Result<()> {
         started: chrono::Utc::now().to_rfc3339(),
         finished: None,
         command: std::env::args().collect(),
-        machine: MachineInfo::collect(),
+        args: serde_json::to_value(args)?,
+        machine,
         options: [
             ("frames", args.frames.to_string()),
             ("dry", args.dry.to_string()),
@@ -497,41 +701,5 @@ fn run(plugin_args: &PluginArgs, args: &RunArgs) -> Result<()> {
                     .map(|l| (l.scene.width, l.scene.height)),
             })
             .collect(),
-    };
-    info.write(&run_dir)?;
-    let options = RunOptions {
-        samples: SampleCounts {
-            dry: args.dry,
-            warmup: args.warmup,
-            wet: args.frames.max(1),
-            readback: 5,
-        },
-        timeout: Duration::from_secs(args.timeout.max(1)),
-        init: args.scenes.init_options(),
-        run_dir: run_dir.clone(),
-        save_images: !args.no_images,
-    };
-    let mut files_out = FileReporter::create(&run_dir)?;
-    let mut terminal = TerminalReporter::new();
-    let rows = {
-        let mut runner = Runner::new(&renderers, &scenes, options)?;
-        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
-        runner.run(&jobs, &mut fan)
-    };
-    for p in info.plugins.iter_mut() {
-        if let Some(row) = rows
-            .iter()
-            .find(|r| r.label.plugin == p.name && !r.device.is_empty())
-        {
-            p.device = row.device.clone();
-        }
-    }
-    info.state = "complete".into();
-    info.finished = Some(chrono::Utc::now().to_rfc3339());
-    info.write(&run_dir)?;
-    if let Some(e) = files_out.error {
-        bail!("results in {} are incomplete: {e}", run_dir.display());
-    }
-    println!("results: {}", run_dir.display());
-    Ok(())
+    })
 }

@@ -36,8 +36,10 @@ pub enum Event<'a> {
     },
     /// The run ended.
     RunFinished {
-        /// Every row, in job order.
+        /// Every finished row, in job order.
         rows: &'a [Row],
+        /// Whether it was interrupted before every job ran.
+        interrupted: bool,
     },
 }
 

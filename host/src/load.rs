@@ -13,10 +13,19 @@ use vgpu_plugin_api::{
     ABI_VERSION,
 };
 
+use std::io::Read;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde::{Deserialize, Serialize};
+
 use crate::discover::{Origin, PluginCandidate};
 
+/// How long loading one plugin in a probe process may take.
+pub const PROBE_TIMEOUT: Duration = Duration::from_secs(20);
+
 /// Why a file was refused.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize, Deserialize)]
 pub enum LoadError {
     /// Nothing readable at the path (e.g. a dangling symbolic link).
     #[error("no such file (dangling link?)")]
@@ -53,13 +62,22 @@ pub enum LoadError {
     #[error("{role} factory failed: {message}")]
     Factory {
         /// `renderer`, `tessellator` or `monitor`.
-        role: &'static str,
+        role: String,
         /// The plugin's message.
         message: String,
     },
+    /// `info()` gave an empty name.
+    #[error("plugin reports an empty name")]
+    EmptyName,
     /// The root module exports no factory at all.
     #[error("plugin provides no renderer, tessellator or monitor")]
     Empty,
+    /// The probe process that loaded it died or hung.
+    #[error("crashed while loading: {status}")]
+    ProbeFailed {
+        /// How it ended (`SIGSEGV`, `timed out after 20 s`, ...).
+        status: String,
+    },
 }
 
 /// A file that was refused, with the reason.
@@ -73,15 +91,25 @@ pub struct Refusal {
     pub error: LoadError,
 }
 
-/// A loaded plugin and the roles it provides.
+/// What a plugin file provides, as read by a probe.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Probe {
+    /// Renderer description, if it is one.
+    pub renderer: Option<RendererInfo>,
+    /// Tessellator description, if it is one.
+    pub tessellator: Option<TessellatorInfo>,
+    /// Monitor description, if it is one.
+    pub monitor: Option<MonitorInfo>,
+}
+
+/// A plugin that loaded (in a probe process) and the roles it provides. The host process
+/// itself never opens plugin files: a plugin that crashes while loading costs one refusal.
 #[derive(Clone)]
 pub struct LoadedPlugin {
     /// The file.
     pub path: PathBuf,
     /// Where it was found.
     pub origin: Origin,
-    /// The root module.
-    pub module: PluginModuleRef,
     /// Renderer description, if it is one.
     pub renderer: Option<RendererInfo>,
     /// Tessellator description, if it is one.
@@ -142,12 +170,55 @@ fn map_library_error(err: LibraryError) -> LoadError {
     }
 }
 
-/// Opens a plugin file and checks its ABI; returns the root module.
+/// Checks that a file is a complete ELF object before the dynamic loader maps it: a truncated
+/// library maps fine and faults (SIGBUS) on first use of a missing page.
+pub fn check_elf(path: &Path) -> Result<(), LoadError> {
+    let not = |detail: String| LoadError::NotSharedLibrary { detail };
+    let mut f = std::fs::File::open(path).map_err(|e| not(e.to_string()))?;
+    let len = f.metadata().map_err(|e| not(e.to_string()))?.len();
+    let mut head = [0u8; 64];
+    if f.read_exact(&mut head).is_err() || &head[..4] != b"\x7fELF" {
+        return Err(not("not an ELF file".into()));
+    }
+    if head[4] != 2 || head[5] != 1 {
+        return Err(not("not a 64-bit little-endian ELF file".into()));
+    }
+    let u16_at = |o: usize| u16::from_le_bytes([head[o], head[o + 1]]) as u64;
+    let u64_at = |o: usize| u64::from_le_bytes(head[o..o + 8].try_into().expect("8 bytes"));
+    let (phoff, phentsize, phnum) = (u64_at(32), u16_at(54), u16_at(56));
+    let (shoff, shentsize, shnum) = (u64_at(40), u16_at(58), u16_at(60));
+    let mut needed = (shoff + shentsize * shnum).max(phoff + phentsize * phnum);
+    if phoff + phentsize * phnum <= len && phentsize >= 56 {
+        let mut ph = vec![0u8; (phentsize * phnum) as usize];
+        use std::io::Seek;
+        f.seek(std::io::SeekFrom::Start(phoff))
+            .map_err(|e| not(e.to_string()))?;
+        f.read_exact(&mut ph).map_err(|e| not(e.to_string()))?;
+        for entry in ph.chunks_exact(phentsize as usize) {
+            let p_type = u32::from_le_bytes(entry[0..4].try_into().expect("4 bytes"));
+            if p_type == 1 {
+                let off = u64::from_le_bytes(entry[8..16].try_into().expect("8 bytes"));
+                let filesz = u64::from_le_bytes(entry[32..40].try_into().expect("8 bytes"));
+                needed = needed.max(off + filesz);
+            }
+        }
+    }
+    if needed > len {
+        return Err(not(format!(
+            "truncated ELF file ({len} bytes, needs {needed})"
+        )));
+    }
+    Ok(())
+}
+
+/// Opens a plugin file and checks its ABI; returns the root module. Runs only in probe and
+/// worker processes.
 pub fn open_module(path: &Path) -> Result<PluginModuleRef, LoadError> {
     let meta = std::fs::metadata(path).map_err(|_| LoadError::Missing)?;
     if meta.is_dir() {
         return Err(LoadError::Directory);
     }
+    check_elf(path)?;
     let header = lib_header_from_path(path).map_err(map_library_error)?;
     // abi_stable accepts a newer minor version and then fails deep in the layout check; the
     // rule here is stricter and says so plainly: same minor while at 0.x, same major after.
@@ -186,7 +257,7 @@ pub fn new_renderer(module: PluginModuleRef) -> Result<Option<RendererBox>, Load
     match factory() {
         RResult::ROk(r) => Ok(Some(r)),
         RResult::RErr(e) => Err(LoadError::Factory {
-            role: "renderer",
+            role: "renderer".into(),
             message: e.message.into(),
         }),
     }
@@ -200,7 +271,7 @@ pub fn new_tessellator(module: PluginModuleRef) -> Result<Option<TessellatorBox>
     match factory() {
         RResult::ROk(t) => Ok(Some(t)),
         RResult::RErr(e) => Err(LoadError::Factory {
-            role: "tessellator",
+            role: "tessellator".into(),
             message: e.message.into(),
         }),
     }
@@ -208,14 +279,15 @@ pub fn new_tessellator(module: PluginModuleRef) -> Result<Option<TessellatorBox>
 
 fn factory_error(role: &'static str, e: vgpu_plugin_api::PluginError) -> LoadError {
     LoadError::Factory {
-        role,
+        role: role.into(),
         message: e.message.into(),
     }
 }
 
-/// Loads one candidate and reads the description of every role it provides.
-pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
-    let module = open_module(&candidate.path)?;
+/// Opens a plugin and reads the description of every role it provides (in this process:
+/// the probe side of [`load`]).
+pub fn probe(path: &Path) -> Result<Probe, LoadError> {
+    let module = open_module(path)?;
     let renderer = match new_renderer(module)? {
         Some(r) => Some(
             r.info()
@@ -245,17 +317,75 @@ pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
         }
         None => None,
     };
+    let names = [
+        renderer.as_ref().map(|r| r.name.as_str()),
+        tessellator.as_ref().map(|t| t.name.as_str()),
+        monitor.as_ref().map(|m| m.name.as_str()),
+    ];
+    if names.iter().flatten().any(|n| n.trim().is_empty()) {
+        return Err(LoadError::EmptyName);
+    }
     if renderer.is_none() && tessellator.is_none() && monitor.is_none() {
         return Err(LoadError::Empty);
     }
-    Ok(LoadedPlugin {
-        path: candidate.path.clone(),
-        origin: candidate.origin,
-        module,
+    Ok(Probe {
         renderer,
         tessellator,
         monitor,
     })
+}
+
+/// Loads one candidate in a probe process (`host worker --probe`) and reads what it provides.
+pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
+    let meta = std::fs::metadata(&candidate.path).map_err(|_| LoadError::Missing)?;
+    if meta.is_dir() {
+        return Err(LoadError::Directory);
+    }
+    let failed = |status: String| LoadError::ProbeFailed { status };
+    let exe = std::env::current_exe().map_err(|e| failed(e.to_string()))?;
+    let mut child = Command::new(exe)
+        .args(["worker", "--probe", "--plugin-file"])
+        .arg(&candidate.path)
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .map_err(|e| failed(format!("cannot start probe: {e}")))?;
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    let reader = std::thread::spawn(move || {
+        let mut text = String::new();
+        let _ = stdout.read_to_string(&mut text);
+        text
+    });
+    let deadline = Instant::now() + PROBE_TIMEOUT;
+    let status = loop {
+        match child.try_wait() {
+            Ok(Some(status)) => break status,
+            Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(2)),
+            _ => {
+                let _ = child.kill();
+                let _ = child.wait();
+                return Err(failed(format!(
+                    "timed out after {} s",
+                    PROBE_TIMEOUT.as_secs()
+                )));
+            }
+        }
+    };
+    let text = reader.join().unwrap_or_default();
+    let reply: Option<Result<Probe, LoadError>> =
+        text.lines().find_map(|l| serde_json::from_str(l).ok());
+    match reply {
+        Some(Ok(p)) => Ok(LoadedPlugin {
+            path: candidate.path.clone(),
+            origin: candidate.origin,
+            renderer: p.renderer,
+            tessellator: p.tessellator,
+            monitor: p.monitor,
+        }),
+        Some(Err(e)) => Err(e),
+        None => Err(failed(crate::runner::status_from_exit(status).to_string())),
+    }
 }
 
 /// Every loaded plugin and every refusal of one discovery pass.
@@ -300,11 +430,27 @@ pub enum Role {
 }
 
 impl Registry {
-    /// Loads every candidate.
+    /// Loads every candidate, each in its own probe process, in parallel.
     pub fn load_all(candidates: &[PluginCandidate]) -> Registry {
         let mut reg = Registry::default();
-        for c in candidates {
-            match load(c) {
+        let results: Vec<Result<LoadedPlugin, LoadError>> = std::thread::scope(|s| {
+            let handles: Vec<_> = candidates
+                .iter()
+                .map(|c| s.spawn(move || load(c)))
+                .collect();
+            handles
+                .into_iter()
+                .map(|h| {
+                    h.join().unwrap_or_else(|_| {
+                        Err(LoadError::ProbeFailed {
+                            status: "probe thread panicked".into(),
+                        })
+                    })
+                })
+                .collect()
+        });
+        for (c, result) in candidates.iter().zip(results) {
+            match result {
                 Ok(p) => reg.plugins.push(p),
                 Err(error) => reg.refused.push(Refusal {
                     path: c.path.clone(),

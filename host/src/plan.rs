@@ -70,7 +70,7 @@ pub fn load_scenes(files: &[(String, PathBuf)], options: &scene::SceneOptions) -
         .map(|(name, path)| SceneEntry {
             name: name.clone(),
             path: path.clone(),
-            loaded: scene::load(path, &fontdb),
+            loaded: scene::load_with(path, &fontdb, &options.resource_roots),
         })
         .collect()
 }

@@ -84,6 +84,8 @@ pub struct RunInfo {
     pub finished: Option<String>,
     /// The command line.
     pub command: Vec<String>,
+    /// The parsed `host run` options, for `--resume`.
+    pub args: serde_json::Value,
     /// The machine.
     pub machine: MachineInfo,
     /// The options that shape the numbers.
@@ -117,25 +119,36 @@ pub struct FileReporter {
 }
 
 impl FileReporter {
-    /// Opens the files in `run_dir`.
+    /// Opens the files in `run_dir`, empty.
     pub fn create(run_dir: &Path) -> std::io::Result<FileReporter> {
-        let jsonl = BufWriter::new(File::create(run_dir.join("measurements.jsonl"))?);
+        FileReporter::resume(run_dir, &[])
+    }
+
+    /// Opens the files of a run being resumed: `measurements.jsonl` (already cut back to its
+    /// complete rows, see [`read_rows`]) is appended to, `frames.csv` is rebuilt from `done`.
+    pub fn resume(run_dir: &Path, done: &[Row]) -> std::io::Result<FileReporter> {
+        let jsonl = BufWriter::new(
+            File::options()
+                .create(true)
+                .append(true)
+                .open(run_dir.join("measurements.jsonl"))?,
+        );
         let mut frames = csv::Writer::from_path(run_dir.join("frames.csv"))?;
         frames.write_record(["job", "plugin", "scene", "frame", "ns"])?;
-        frames.flush()?;
-        Ok(FileReporter {
+        let mut me = FileReporter {
             run_dir: run_dir.to_path_buf(),
             jsonl,
             frames,
             error: None,
-        })
+        };
+        for row in done {
+            me.write_frames(row)?;
+        }
+        me.frames.flush()?;
+        Ok(me)
     }
 
-    fn write_row(&mut self, row: &Row) -> std::io::Result<()> {
-        serde_json::to_writer(&mut self.jsonl, row)?;
-        self.jsonl.write_all(b"\n")?;
-        self.jsonl.flush()?;
-        self.jsonl.get_ref().sync_data()?;
+    fn write_frames(&mut self, row: &Row) -> std::io::Result<()> {
         for (i, ns) in row.frames_ns.iter().enumerate() {
             self.frames.write_record([
                 row.label.job.0.to_string(),
@@ -145,6 +158,15 @@ impl FileReporter {
                 ns.to_string(),
             ])?;
         }
+        Ok(())
+    }
+
+    fn write_row(&mut self, row: &Row) -> std::io::Result<()> {
+        serde_json::to_writer(&mut self.jsonl, row)?;
+        self.jsonl.write_all(b"\n")?;
+        self.jsonl.flush()?;
+        self.jsonl.get_ref().sync_data()?;
+        self.write_frames(row)?;
         self.frames.flush()
     }
 
@@ -153,6 +175,35 @@ impl FileReporter {
             self.error.get_or_insert_with(|| e.to_string());
         }
     }
+}
+
+/// The complete rows of a `measurements.jsonl`. A torn last line (the host was killed while
+/// writing it) is cut off the file, so that appending continues from a clean end.
+pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
+    let data = match std::fs::read(path) {
+        Ok(d) => d,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(vec![]),
+        Err(e) => return Err(e),
+    };
+    let mut rows = Vec::new();
+    let mut good_end = 0;
+    let mut start = 0;
+    while let Some(nl) = data[start..].iter().position(|&b| b == b'\n') {
+        let line = &data[start..start + nl];
+        match serde_json::from_slice::<Row>(line) {
+            Ok(row) => rows.push(row),
+            Err(_) => break,
+        }
+        start += nl + 1;
+        good_end = start;
+    }
+    if good_end < data.len() {
+        File::options()
+            .write(true)
+            .open(path)?
+            .set_len(good_end as u64)?;
+    }
+    Ok(rows)
 }
 
 /// Milliseconds from nanoseconds, for tables.
@@ -244,7 +295,7 @@ impl Reporter for FileReporter {
                 let r = self.write_row(row);
                 self.note(r);
             }
-            Event::RunFinished { rows } => {
+            Event::RunFinished { rows, .. } => {
                 let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
                 self.note(r);
             }
@@ -362,11 +413,14 @@ impl Reporter for TerminalReporter {
                 self.bar
                     .suspend(|| eprintln!("host: worker of `{plugin}` lost: {reason}; restarting"));
             }
-            Event::RunFinished { rows } => {
+            Event::RunFinished { rows, interrupted } => {
                 self.bar.finish_and_clear();
                 println!("{}", summary_table(rows));
                 for line in status_counts(rows) {
                     println!("{line}");
+                }
+                if *interrupted {
+                    println!("interrupted: {} jobs finished", rows.len());
                 }
             }
         }

@@ -4,10 +4,13 @@
 use std::collections::HashMap;
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
-use std::os::unix::process::ExitStatusExt;
+use std::io::{Read, Seek, SeekFrom};
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use vgpu_plugin_api::InitOptions;
@@ -31,6 +34,52 @@ pub struct RunOptions {
     pub run_dir: PathBuf,
     /// Whether the last frame of each job is written to `images/`.
     pub save_images: bool,
+    /// Resident memory a worker may use before it is killed (`out of memory`).
+    pub memory_limit: Option<u64>,
+    /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
+    pub interrupt: Arc<AtomicBool>,
+}
+
+/// How often a running job's worker is checked (memory, interrupt).
+const POLL: Duration = Duration::from_millis(10);
+
+/// Resident set size of a process in bytes, from `/proc/<pid>/statm`.
+pub fn resident_bytes(pid: u32) -> Option<u64> {
+    let text = std::fs::read_to_string(format!("/proc/{pid}/statm")).ok()?;
+    let pages: u64 = text.split_whitespace().nth(1)?.parse().ok()?;
+    // SAFETY: sysconf has no preconditions.
+    let page = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+    Some(pages * page.max(1) as u64)
+}
+
+/// What a dead worker's stderr says about its death: a panic message, or a failed allocation.
+pub fn death_note(stderr: &str) -> Option<Status> {
+    if stderr.contains("memory allocation of") {
+        return Some(Status::OutOfMemory);
+    }
+    let mut lines = stderr.lines();
+    while let Some(line) = lines.next() {
+        if line.contains("panicked at") {
+            let msg: Vec<&str> = lines
+                .by_ref()
+                .take_while(|l| {
+                    !l.starts_with("note:")
+                        && !l.starts_with("stack backtrace")
+                        && !l.contains("panicked at")
+                })
+                .collect();
+            let msg = msg.join(" ").trim().to_string();
+            let msg = if msg.is_empty() {
+                "no message".to_string()
+            } else {
+                msg
+            };
+            return Some(Status::Panicked(format!(
+                "{msg} (uncaught: the worker aborted)"
+            )));
+        }
+    }
+    None
 }
 
 /// A line from a worker, or the end of its output.
@@ -79,14 +128,24 @@ pub fn status_from_exit(status: ExitStatus) -> Status {
 impl Worker {
     fn spawn(plugin: &Path, stderr_log: &Path) -> std::io::Result<Worker> {
         let log = File::options().create(true).append(true).open(stderr_log)?;
-        let mut child = Command::new(std::env::current_exe()?)
-            .arg("worker")
+        let mut cmd = Command::new(std::env::current_exe()?);
+        cmd.arg("worker")
             .arg("--plugin-file")
             .arg(plugin)
             .stdin(Stdio::piped())
             .stdout(Stdio::piped())
-            .stderr(Stdio::from(log))
-            .spawn()?;
+            .stderr(Stdio::from(log));
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            cmd.pre_exec(|| {
+                // Own process group: a terminal's Ctrl-C reaches the host, which then stops the
+                // worker itself; and the worker dies with the host, even on SIGKILL.
+                libc::setpgid(0, 0);
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                Ok(())
+            });
+        }
+        let mut child = cmd.spawn()?;
         let stdout = child.stdout.take().expect("piped stdout");
         let stdin = BufWriter::new(child.stdin.take().expect("piped stdin"));
         let (tx, rx) = mpsc::channel();
@@ -146,6 +205,8 @@ enum Lost {
     Died(Status, Option<Stage>),
     /// The worker is alive but the job failed inside it.
     Failed(Status, Stage),
+    /// The run was interrupted during the job; it is not recorded.
+    Interrupted,
 }
 
 /// Runs jobs in order and reports each row as soon as it is final.
@@ -278,21 +339,41 @@ impl<'a> Runner<'a> {
         });
         let timeout = self.options.timeout;
         let started = Instant::now();
+        let log = self.stderr_log(job.plugin);
+        let log_start = std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0);
         let worker = self.worker(job.plugin)?;
         if worker.send(&request).is_err() {
             let w = self.workers.remove(&job.plugin).expect("worker present");
-            return Err(Lost::Died(w.reap(), Some(Stage::Load)));
+            return Err(self.died(w.reap(), Some(Stage::Load), &log, log_start));
         }
         let mut stage = None;
         loop {
-            let left = timeout.saturating_sub(started.elapsed());
+            if self.options.interrupt.load(Ordering::SeqCst) {
+                let w = self.workers.remove(&job.plugin).expect("worker present");
+                w.kill();
+                return Err(Lost::Interrupted);
+            }
             let worker = self.workers.get_mut(&job.plugin).expect("worker present");
-            match worker.replies.recv_timeout(left) {
+            if let (Some(limit), Some(rss)) =
+                (self.options.memory_limit, resident_bytes(worker.child.id()))
+            {
+                if rss > limit {
+                    let w = self.workers.remove(&job.plugin).expect("worker present");
+                    w.kill();
+                    return Err(Lost::Died(Status::OutOfMemory, stage));
+                }
+            }
+            if started.elapsed() >= timeout {
+                let w = self.workers.remove(&job.plugin).expect("worker present");
+                w.kill();
+                return Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
+            }
+            match worker.replies.recv_timeout(POLL) {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
                     return result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
-                Ok(Line::Reply(_)) => {}
+                Ok(Line::Reply(_)) | Err(RecvTimeoutError::Timeout) => {}
                 Ok(Line::Garbled(line)) => {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
                     w.kill();
@@ -304,15 +385,25 @@ impl<'a> Runner<'a> {
                 }
                 Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
-                    return Err(Lost::Died(w.reap(), stage));
-                }
-                Err(RecvTimeoutError::Timeout) => {
-                    let w = self.workers.remove(&job.plugin).expect("worker present");
-                    w.kill();
-                    return Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
+                    return Err(self.died(w.reap(), stage, &log, log_start));
                 }
             }
         }
+    }
+
+    /// A dead worker's status, refined by what it printed on stderr during the job.
+    fn died(&self, status: Status, stage: Option<Stage>, log: &Path, from: u64) -> Lost {
+        let mut text = String::new();
+        if let Ok(mut f) = File::open(log) {
+            if f.seek(SeekFrom::Start(from)).is_ok() {
+                let _ = f.take(1 << 20).read_to_string(&mut text);
+            }
+        }
+        let refined = match (&status, death_note(&text)) {
+            (Status::Aborted | Status::Crashed(_), Some(note)) => note,
+            _ => status,
+        };
+        Lost::Died(refined, stage)
     }
 
     fn image_path(&self, job: &Job) -> PathBuf {
@@ -325,15 +416,31 @@ impl<'a> Runner<'a> {
             .join(format!("{stem}.png"))
     }
 
-    /// Runs every job; returns the rows in job order.
-    pub fn run(&mut self, jobs: &[Job], reporter: &mut dyn Reporter) -> Vec<Row> {
+    /// Runs every job not already in `done` (rows recorded by an interrupted run being
+    /// resumed); returns every finished row in job order, and whether the run was interrupted.
+    pub fn run(
+        &mut self,
+        jobs: &[Job],
+        done: Vec<Row>,
+        reporter: &mut dyn Reporter,
+    ) -> (Vec<Row>, bool) {
         let run_dir = self.options.run_dir.clone();
+        let finished: std::collections::HashSet<_> = done.iter().map(|r| r.label.job).collect();
+        let todo: Vec<&Job> = jobs
+            .iter()
+            .filter(|j| !finished.contains(&j.label.job))
+            .collect();
         reporter.event(&Event::RunStarted {
             run_dir: &run_dir,
-            jobs: jobs.len(),
+            jobs: todo.len(),
         });
-        let mut rows = Vec::with_capacity(jobs.len());
-        for job in jobs {
+        let mut rows = done;
+        let mut interrupted = false;
+        for job in todo {
+            if self.options.interrupt.load(Ordering::SeqCst) {
+                interrupted = true;
+                break;
+            }
             reporter.event(&Event::JobStarted {
                 job: job.label.job,
                 title: format!("{} / {}", job.label.plugin, job.label.scene),
@@ -352,6 +459,10 @@ impl<'a> Runner<'a> {
                     }
                     Err(Lost::Failed(status, stage)) => {
                         Row::failed(job.label.clone(), &status, Some(stage))
+                    }
+                    Err(Lost::Interrupted) => {
+                        interrupted = true;
+                        break;
                     }
                     Err(Lost::Died(status, stage)) => {
                         reporter.event(&Event::WorkerLost {
@@ -383,7 +494,11 @@ impl<'a> Runner<'a> {
             }
             w.kill();
         }
-        reporter.event(&Event::RunFinished { rows: &rows });
-        rows
+        rows.sort_by_key(|r| r.label.job);
+        reporter.event(&Event::RunFinished {
+            rows: &rows,
+            interrupted,
+        });
+        (rows, interrupted)
     }
 }

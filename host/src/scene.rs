@@ -14,8 +14,14 @@ use vgpu_plugin_api::{Feature, Features};
 
 /// Largest SVG file read, in bytes.
 pub const MAX_FILE_BYTES: u64 = 64 << 20;
-/// Largest canvas side accepted, in CSS pixels.
+/// Largest decompressed size of an `.svgz`, in bytes.
+pub const MAX_DECOMPRESSED_BYTES: u64 = 256 << 20;
+/// Largest canvas side accepted, in CSS pixels (the raster size is set by `--size` anyway).
 pub const MAX_CANVAS_SIDE: f32 = 1.0e6;
+/// Most path segments (verbs) a scene may have.
+pub const MAX_SEGMENTS: usize = 4_000_000;
+/// Largest side of the raster an `<image>` is lowered to, in pixels.
+pub const MAX_IMAGE_SIDE: u32 = 4096;
 
 /// Why a scene could not be loaded.
 #[derive(Debug, thiserror::Error)]
@@ -35,6 +41,12 @@ pub enum SceneError {
     /// The canvas size is absurd.
     #[error("canvas size {0} x {1} is outside 0 < side <= {MAX_CANVAS_SIDE}")]
     BadSize(f32, f32),
+    /// The gzip stream is broken or decompresses past [`MAX_DECOMPRESSED_BYTES`].
+    #[error("cannot decompress .svgz: {0}")]
+    Gzip(String),
+    /// More path segments than [`MAX_SEGMENTS`].
+    #[error("scene has {0} path segments, over the {MAX_SEGMENTS}-segment limit")]
+    TooManySegments(usize),
 }
 
 /// Options for loading scenes.
@@ -44,6 +56,8 @@ pub struct SceneOptions {
     pub font_dirs: Vec<PathBuf>,
     /// Whether system fonts are loaded too.
     pub system_fonts: bool,
+    /// Folders besides each scene's own folder that `<image href>` may read from.
+    pub resource_roots: Vec<PathBuf>,
 }
 
 /// A font database shared by every scene of a run.
@@ -69,20 +83,72 @@ pub struct LoadedScene {
     pub lower_ns: u64,
 }
 
+/// Decompresses gzip data, refusing more than [`MAX_DECOMPRESSED_BYTES`] (a gzip bomb).
+pub fn gunzip(data: &[u8]) -> Result<Vec<u8>, SceneError> {
+    use std::io::Read;
+    let mut out = Vec::new();
+    flate2::read::GzDecoder::new(data)
+        .take(MAX_DECOMPRESSED_BYTES + 1)
+        .read_to_end(&mut out)
+        .map_err(|e| SceneError::Gzip(e.to_string()))?;
+    if out.len() as u64 > MAX_DECOMPRESSED_BYTES {
+        return Err(SceneError::Gzip(format!(
+            "decompresses past the {MAX_DECOMPRESSED_BYTES}-byte limit"
+        )));
+    }
+    Ok(out)
+}
+
+/// An image resolver that reads only files inside `roots`; anything else is skipped with a
+/// warning on stderr.
+fn confined_resolver(roots: Vec<PathBuf>) -> usvg::ImageHrefResolver<'static> {
+    let default = usvg::ImageHrefResolver::default_string_resolver();
+    usvg::ImageHrefResolver {
+        resolve_data: usvg::ImageHrefResolver::default_data_resolver(),
+        resolve_string: Box::new(move |href: &str, opts: &usvg::Options| {
+            let base = opts.resources_dir.clone().unwrap_or_default();
+            match api::resolve_resource(href, &base, &roots) {
+                Some(real) => default(real.to_str()?, opts),
+                None => {
+                    eprintln!(
+                        "host: image `{href}` is outside the scene's resource folders; not read"
+                    );
+                    None
+                }
+            }
+        }),
+    }
+}
+
 /// Reads, parses and lowers one SVG file.
 pub fn load(path: &Path, fontdb: &Arc<usvg::fontdb::Database>) -> Result<LoadedScene, SceneError> {
+    load_with(path, fontdb, &[])
+}
+
+/// [`load`], with extra folders images may be read from.
+pub fn load_with(
+    path: &Path,
+    fontdb: &Arc<usvg::fontdb::Database>,
+    extra_roots: &[PathBuf],
+) -> Result<LoadedScene, SceneError> {
     let len = std::fs::metadata(path)?.len();
     if len > MAX_FILE_BYTES {
         return Err(SceneError::TooLarge(len));
     }
-    let data = std::fs::read(path)?;
+    let mut data = std::fs::read(path)?;
+    if data.starts_with(&[0x1f, 0x8b]) {
+        data = gunzip(&data)?;
+    }
     if data.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(SceneError::Empty);
     }
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut roots = vec![base_dir.clone()];
+    roots.extend(extra_roots.iter().cloned());
     let options = usvg::Options {
         resources_dir: Some(base_dir.clone()),
         fontdb: fontdb.clone(),
+        image_href_resolver: confined_resolver(roots.clone()),
         ..usvg::Options::default()
     };
     let t0 = Instant::now();
@@ -98,6 +164,10 @@ pub fn load(path: &Path, fontdb: &Arc<usvg::fontdb::Database>) -> Result<LoadedS
     let mut lower = Lowerer::default();
     let commands = lower.group_children(tree.root(), tiny_skia_identity());
     let lower_ns = t1.elapsed().as_nanos() as u64;
+    let segments: usize = lower.paths.iter().map(|p| p.verbs.len()).sum();
+    if segments > MAX_SEGMENTS {
+        return Err(SceneError::TooManySegments(segments));
+    }
     let scene = api::Scene {
         width: w,
         height: h,
@@ -115,6 +185,10 @@ pub fn load(path: &Path, fontdb: &Arc<usvg::fontdb::Database>) -> Result<LoadedS
                 .unwrap_or_default(),
         ),
         base_dir: RString::from(base_dir.to_string_lossy().into_owned()),
+        resource_roots: roots
+            .iter()
+            .map(|r| RString::from(r.to_string_lossy().into_owned()))
+            .collect(),
     };
     Ok(LoadedScene {
         scene,
@@ -554,9 +628,7 @@ impl Lowerer {
             return;
         };
         let node = usvg::Node::Image(Box::new(img.clone()));
-        let Some(mut pixmap) =
-            resvg::tiny_skia::Pixmap::new(bbox.width(), bbox.height())
-        else {
+        let Some(mut pixmap) = resvg::tiny_skia::Pixmap::new(bbox.width(), bbox.height()) else {
             return;
         };
         if resvg::render_node(&node, usvg::Transform::identity(), &mut pixmap.as_mut()).is_none() {

@@ -38,6 +38,17 @@ impl Channel {
     }
 }
 
+/// Entry point of `host worker --probe`: loads the plugin, prints one JSON line with what it
+/// provides (or why it was refused), exits.
+pub fn probe(plugin_file: &Path) -> anyhow::Result<()> {
+    let mut channel = BufWriter::new(take_protocol_channel()?);
+    let result = load::probe(plugin_file);
+    serde_json::to_writer(&mut channel, &result)?;
+    channel.write_all(b"\n")?;
+    channel.flush()?;
+    Ok(())
+}
+
 /// Entry point of `host worker`.
 pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
     let mut channel = Channel(BufWriter::new(take_protocol_channel()?));
@@ -122,7 +133,12 @@ pub fn render_job(
             message: e.to_string(),
         })?
         .ok_or_else(|| invalid(Stage::Init, "plugin has no renderer".into()))?;
-    let device = check(Stage::Init, r.init(&job.init))?;
+    let mut init = job.init.clone();
+    init.properties.push(vgpu_plugin_api::Property::new(
+        "scene",
+        scene.file_name.as_str(),
+    ));
+    let device = check(Stage::Init, r.init(&init))?;
     let init_ns = nanos(t);
     let knobs = RSlice::from_slice(&job.knobs);
     let (w, h) = (job.width, job.height);

@@ -49,10 +49,10 @@ pub use renderer::{
     RendererPlugin, Renderer_TO, SceneInput,
 };
 pub use scene::{
-    BlendMode, ClipPath, ClipShape, Color, Command, Fill, FillRule, Filter, FilterKind,
-    FilterPrimitive, GradientStop, Image, Layer, LineCap, LineJoin, LinearGradient, Mask, MaskKind,
-    Paint, Path, Pattern, Point, RadialGradient, Rect, Scene, SpreadMode, Stroke, StrokeStyle,
-    Transform, Verb,
+    resolve_resource, BlendMode, ClipPath, ClipShape, Color, Command, Fill, FillRule, Filter,
+    FilterKind, FilterPrimitive, GradientStop, Image, Layer, LineCap, LineJoin, LinearGradient,
+    Mask, MaskKind, Paint, Path, Pattern, Point, RadialGradient, Rect, Scene, SpreadMode, Stroke,
+    StrokeStyle, Transform, Verb,
 };
 pub use tessellator::{
     GuardedTessellator, Mesh, Tessellation, Tessellator, TessellatorBox, TessellatorInfo,

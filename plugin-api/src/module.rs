@@ -46,7 +46,7 @@ pub const ABI_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// Exports a plugin's root module. Each role takes an expression building the instance;
 /// panics in it and in every later call are caught at the boundary.
 ///
-/// ```ignore
+/// ```text
 /// vgpu_plugin_api::export_plugin! {
 ///     renderer: MyRenderer::default(),
 /// }

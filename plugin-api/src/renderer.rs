@@ -84,7 +84,8 @@ pub struct InitOptions {
     pub font_dirs: RVec<RString>,
     /// Whether system fonts are loaded as well.
     pub system_fonts: bool,
-    /// Further options as key/value pairs (e.g. `backend` = `vulkan`).
+    /// Further options as key/value pairs (e.g. `backend` = `vulkan`). The host adds `scene`:
+    /// the file name of the scene the instance will be prepared with first (for logs).
     pub properties: RVec<Property>,
 }
 

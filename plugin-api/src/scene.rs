@@ -597,10 +597,38 @@ pub struct Scene {
     pub filters: RVec<Filter>,
     /// Everything this scene uses.
     pub features: Features,
-    /// The SVG source, for renderers that parse SVG themselves.
+    /// The SVG source (decompressed when the file was `.svgz`), for renderers that parse SVG
+    /// themselves.
     pub svg: RVec<u8>,
     /// The SVG's file name (for messages).
     pub file_name: RString,
     /// The folder relative references in the SVG resolve against.
     pub base_dir: RString,
+    /// The only folders external references (`<image href>`) may be read from; a renderer that
+    /// parses `svg` itself must not read files outside them. Always includes `base_dir`.
+    pub resource_roots: RVec<RString>,
+}
+
+/// Resolves a file reference of a scene (`<image href>`) against `base_dir`, and returns the
+/// real path only if it lies inside one of `roots`. Renderers that read the SVG themselves use
+/// this so that a scene cannot make them read arbitrary files.
+pub fn resolve_resource<R: AsRef<std::path::Path>>(
+    href: &str,
+    base_dir: &std::path::Path,
+    roots: &[R],
+) -> Option<std::path::PathBuf> {
+    let real = std::fs::canonicalize(base_dir.join(href)).ok()?;
+    roots
+        .iter()
+        .filter_map(|r| std::fs::canonicalize(r).ok())
+        .any(|r| real.starts_with(&r))
+        .then_some(real)
+}
+
+impl Scene {
+    /// [`resolve_resource`] with this scene's `base_dir` and `resource_roots`.
+    pub fn resolve_resource(&self, href: &str) -> Option<std::path::PathBuf> {
+        let roots: Vec<&str> = self.resource_roots.iter().map(|r| r.as_str()).collect();
+        resolve_resource(href, std::path::Path::new(self.base_dir.as_str()), &roots)
+    }
 }

@@ -50,10 +50,15 @@ fn list_refuses_bad_files_each_with_one_line() {
             .to_string()
     };
     assert!(line("x.so").contains("not a shared library"), "{out}");
-    assert!(line("libsystem.so").ends_with("not a vgpu plugin: no abi_stable root module exported"), "{out}");
+    assert!(
+        line("libsystem.so").ends_with("not a vgpu plugin: no abi_stable root module exported"),
+        "{out}"
+    );
     let abi = line("libold_abi.so");
     assert!(
-        abi.ends_with("ABI version mismatch: host speaks plugin-api 0.1.0, plugin was built against 0.2.0"),
+        abi.ends_with(
+            "ABI version mismatch: host speaks plugin-api 0.1.0, plugin was built against 0.2.0"
+        ),
         "{abi}"
     );
     for l in out.lines().filter(|l| l.starts_with("refused: ")) {
@@ -68,7 +73,11 @@ fn each_file_loads_as_its_own_plugin() {
     // Regression guard for RootModule::load_from_file, which caches one module per type and
     // would report the first plugin for every later file.
     let dir = tempfile::tempdir().unwrap();
-    std::fs::copy(plugin_file("vgpu_fixture_null"), dir.path().join("libnull.so")).unwrap();
+    std::fs::copy(
+        plugin_file("vgpu_fixture_null"),
+        dir.path().join("libnull.so"),
+    )
+    .unwrap();
     let out = host(&["list"], Some(dir.path())).ok();
     let names: Vec<&str> = out
         .lines()
@@ -90,5 +99,8 @@ fn help_text_matches_snapshot() {
     }
     let expected = std::fs::read_to_string(&snapshot)
         .expect("tests/snapshots/help.txt missing: run with VGPU_UPDATE_SNAPSHOTS=1");
-    assert_eq!(out, expected, "help changed: rerun with VGPU_UPDATE_SNAPSHOTS=1 if intended");
+    assert_eq!(
+        out, expected,
+        "help changed: rerun with VGPU_UPDATE_SNAPSHOTS=1 if intended"
+    );
 }

@@ -2,6 +2,7 @@
 
 mod support;
 
+mod faults;
 mod list;
 mod overhead;
 mod run;

@@ -9,13 +9,25 @@ fn bench_overhead_reports_ratio_and_null_cost() {
     let csv_path = csv_dir.path().join("overhead.csv");
     let out = host(
         &[
-            "bench-overhead", "--scene", scene.to_str().unwrap(), "--rounds", "2", "--frames", "5", "--size", "64",
-            "--csv", csv_path.to_str().unwrap(),
+            "bench-overhead",
+            "--scene",
+            scene.to_str().unwrap(),
+            "--rounds",
+            "2",
+            "--frames",
+            "5",
+            "--size",
+            "64",
+            "--csv",
+            csv_path.to_str().unwrap(),
         ],
         None,
     )
     .ok();
-    assert!(out.contains("worker / in-process wet-frame median ratio: "), "{out}");
+    assert!(
+        out.contains("worker / in-process wet-frame median ratio: "),
+        "{out}"
+    );
     assert!(out.contains("ns per frame"), "{out}");
     let mut r = csv::Reader::from_path(&csv_path).unwrap();
     let rows: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();

@@ -7,16 +7,33 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
     let scenes = scene_dir(
         &["shapes.svg", "gradients.svg"],
         &[
-            ("malformed.svg", b"<svg xmlns=\"http://www.w3.org/2000/svg\"><rect"),
+            (
+                "malformed.svg",
+                b"<svg xmlns=\"http://www.w3.org/2000/svg\"><rect",
+            ),
             ("empty.svg", b""),
-            ("zero.svg", b"<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"0\" height=\"0\"/>"),
+            (
+                "zero.svg",
+                b"<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"0\" height=\"0\"/>",
+            ),
         ],
     );
     let out = tempfile::tempdir().unwrap();
     let run = host(
         &[
-            "run", "--plugin", "resvg", "--assets", scenes.path().to_str().unwrap(), "--frames", "7",
-            "--dry", "3", "--size", "64", "--out", out.path().to_str().unwrap(),
+            "run",
+            "--plugin",
+            "resvg",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--frames",
+            "7",
+            "--dry",
+            "3",
+            "--size",
+            "64",
+            "--out",
+            out.path().to_str().unwrap(),
         ],
         None,
     );
@@ -26,7 +43,11 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
 
     let rows = rows(&dir);
     assert_eq!(rows.len(), 5, "one row per scene");
-    let row = |scene: &str| rows.iter().find(|r| r["scene"] == scene).unwrap_or_else(|| panic!("no row for {scene}"));
+    let row = |scene: &str| {
+        rows.iter()
+            .find(|r| r["scene"] == scene)
+            .unwrap_or_else(|| panic!("no row for {scene}"))
+    };
     for good in ["shapes.svg", "gradients.svg"] {
         let r = row(good);
         assert_eq!(r["status"], "ok", "{r}");
@@ -34,28 +55,58 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
         assert_eq!(r["dry"]["n"], 3);
         assert_eq!(r["frames_ns"].as_array().unwrap().len(), 7);
         let wet = &r["wet"];
-        let (min, med, max) = (wet["min"].as_f64().unwrap(), wet["median"].as_f64().unwrap(), wet["max"].as_f64().unwrap());
+        let (min, med, max) = (
+            wet["min"].as_f64().unwrap(),
+            wet["median"].as_f64().unwrap(),
+            wet["max"].as_f64().unwrap(),
+        );
         assert!(0.0 < min && min <= med && med <= max, "{wet}");
-        assert!(wet["median_ci_low"].as_f64().unwrap() <= med && med <= wet["median_ci_high"].as_f64().unwrap());
+        assert!(
+            wet["median_ci_low"].as_f64().unwrap() <= med
+                && med <= wet["median_ci_high"].as_f64().unwrap()
+        );
         assert!(r["init_ns"].as_u64().unwrap() > 0);
         assert!(r["readback"]["median"].as_f64().unwrap() > 0.0);
-        assert_eq!((r["width"].as_u64(), r["height"].as_u64()), (Some(64), Some(64)));
+        assert_eq!(
+            (r["width"].as_u64(), r["height"].as_u64()),
+            (Some(64), Some(64))
+        );
         let image = dir.join(r["image"].as_str().unwrap());
-        let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&image).unwrap()));
+        let decoder = png::Decoder::new(std::io::BufReader::new(
+            std::fs::File::open(&image).unwrap(),
+        ));
         let info = decoder.read_info().unwrap();
         assert_eq!((info.info().width, info.info().height), (64, 64));
     }
     let status = |s: &str| row(s)["status"].as_str().unwrap().to_string();
-    assert!(status("malformed.svg").starts_with("error: ") && status("malformed.svg").contains("malformed.svg: cannot parse SVG"), "{}", status("malformed.svg"));
-    assert!(status("empty.svg").ends_with("empty.svg: empty file"), "{}", status("empty.svg"));
-    assert!(status("zero.svg").contains("zero.svg"), "{}", status("zero.svg"));
+    assert!(
+        status("malformed.svg").starts_with("error: ")
+            && status("malformed.svg").contains("malformed.svg: cannot parse SVG"),
+        "{}",
+        status("malformed.svg")
+    );
+    assert!(
+        status("empty.svg").ends_with("empty.svg: empty file"),
+        "{}",
+        status("empty.svg")
+    );
+    assert!(
+        status("zero.svg").contains("zero.svg"),
+        "{}",
+        status("zero.svg")
+    );
     // The bad scenes are named once each on stderr too.
     let stderr = run.stderr();
     for bad in ["malformed.svg", "empty.svg", "zero.svg"] {
-        assert_eq!(stderr.lines().filter(|l| l.contains(bad)).count(), 1, "{stderr}");
+        assert_eq!(
+            stderr.lines().filter(|l| l.contains(bad)).count(),
+            1,
+            "{stderr}"
+        );
     }
 
-    let info: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(info["state"], "complete");
     assert_eq!(info["abi_version"], "0.1.0");
     assert!(info["machine"]["logical_cpus"].as_u64().unwrap() >= 1);
@@ -84,7 +135,8 @@ fn unknown_plugin_names_the_known_ones() {
     let run = host(&["run", "--plugin", "nope", "--frames", "1"], None);
     assert_eq!(run.code(), Some(1));
     assert!(
-        run.stderr().contains("plugin `nope` not found (known renderers: resvg)"),
+        run.stderr()
+            .contains("plugin `nope` not found (known renderers: resvg)"),
         "{}",
         run.stderr()
     );
@@ -92,9 +144,17 @@ fn unknown_plugin_names_the_known_ones() {
 
 #[test]
 fn bad_knob_value_is_refused_before_running() {
-    let run = host(&["run", "--plugin", "resvg", "--knob", "anti_alias=maybe"], None);
+    let run = host(
+        &["run", "--plugin", "resvg", "--knob", "anti_alias=maybe"],
+        None,
+    );
     assert_eq!(run.code(), Some(1));
-    assert!(run.stderr().contains("knob `anti_alias` of `resvg`: `maybe` is not on/off"), "{}", run.stderr());
+    assert!(
+        run.stderr()
+            .contains("knob `anti_alias` of `resvg`: `maybe` is not on/off"),
+        "{}",
+        run.stderr()
+    );
 }
 
 #[test]
@@ -104,8 +164,18 @@ fn a_plugin_named_by_path_runs_without_discovery() {
     let out = tempfile::tempdir().unwrap();
     host(
         &[
-            "run", "--plugin", null.to_str().unwrap(), "--assets", scenes.path().to_str().unwrap(),
-            "--frames", "3", "--dry", "1", "--out", out.path().to_str().unwrap(), "--no-images",
+            "run",
+            "--plugin",
+            null.to_str().unwrap(),
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--out",
+            out.path().to_str().unwrap(),
+            "--no-images",
         ],
         None,
     )
@@ -125,8 +195,20 @@ fn anti_alias_knob_changes_the_image() {
         let out = tempfile::tempdir().unwrap();
         host(
             &[
-                "run", "--plugin", "resvg", "--assets", scenes.path().to_str().unwrap(), "--frames", "1",
-                "--dry", "1", "--size", "64", "--knob", &format!("anti_alias={aa}"), "--out",
+                "run",
+                "--plugin",
+                "resvg",
+                "--assets",
+                scenes.path().to_str().unwrap(),
+                "--frames",
+                "1",
+                "--dry",
+                "1",
+                "--size",
+                "64",
+                "--knob",
+                &format!("anti_alias={aa}"),
+                "--out",
                 out.path().to_str().unwrap(),
             ],
             None,

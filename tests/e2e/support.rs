@@ -7,7 +7,10 @@ use std::sync::OnceLock;
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap().to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap()
+        .to_path_buf()
 }
 
 /// The `host` binary under test.
@@ -24,7 +27,11 @@ pub fn target_dir() -> PathBuf {
 pub fn ensure_plugins() {
     static BUILT: OnceLock<()> = OnceLock::new();
     BUILT.get_or_init(|| {
-        let needed = ["libvgpu_resvg.so", "libvgpu_fixture_null.so"];
+        let needed = [
+            "libvgpu_resvg.so",
+            "libvgpu_fixture_null.so",
+            "libvgpu_fixture_faulty.so",
+        ];
         if needed.iter().all(|n| target_dir().join(n).is_file()) {
             return;
         }
@@ -95,7 +102,12 @@ pub fn only_run_dir(out: &Path) -> PathBuf {
         .map(|e| e.unwrap().path())
         .filter(|p| p.is_dir())
         .collect();
-    assert_eq!(dirs.len(), 1, "expected one run folder in {}: {dirs:?}", out.display());
+    assert_eq!(
+        dirs.len(),
+        1,
+        "expected one run folder in {}: {dirs:?}",
+        out.display()
+    );
     dirs[0].clone()
 }
 

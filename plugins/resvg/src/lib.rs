@@ -75,9 +75,24 @@ impl RendererPlugin for ResvgRenderer {
             .clone()
             .ok_or_else(|| PluginError::internal("prepare called before init"))?;
         let anti_alias = !matches!(knob(knobs, "anti_alias"), Some(KnobValue::Bool(false)));
+        let roots: Vec<std::path::PathBuf> = scene
+            .resource_roots
+            .iter()
+            .map(|r| r.as_str().into())
+            .collect();
+        let default = usvg::ImageHrefResolver::default_string_resolver();
         let options = usvg::Options {
             resources_dir: Some(scene.base_dir.as_str().into()),
             fontdb,
+            // Only files inside the scene's resource folders are read.
+            image_href_resolver: usvg::ImageHrefResolver {
+                resolve_data: usvg::ImageHrefResolver::default_data_resolver(),
+                resolve_string: Box::new(move |href: &str, opts: &usvg::Options| {
+                    let base = opts.resources_dir.clone().unwrap_or_default();
+                    let real = vgpu_plugin_api::resolve_resource(href, &base, &roots)?;
+                    default(real.to_str()?, opts)
+                }),
+            },
             shape_rendering: if anti_alias {
                 usvg::ShapeRendering::GeometricPrecision
             } else {
