@@ -10,7 +10,7 @@ use std::time::Instant;
 use anyhow::{bail, Context, Result};
 
 use crate::analyze::{estimate, quantile};
-use crate::cli::{BenchArgs, PluginArgs};
+use crate::cli::{BenchArgs, BenchTessArgs, PluginArgs};
 use crate::discover::{workspace_root, FIXTURE_PREFIX};
 use crate::event::{Event, Reporter};
 use crate::load::{self, LoadedPlugin, Role};
@@ -72,7 +72,7 @@ fn worker_round(
     samples: SampleCounts,
 ) -> Result<f64> {
     let plugins = std::slice::from_ref(plugin);
-    let jobs = plan::plan(
+    let jobs = plan::plan_render(
         plugins,
         scenes,
         &PlanOptions {
@@ -87,6 +87,9 @@ fn worker_round(
         init: Default::default(),
         run_dir: dir.path().to_path_buf(),
         save_images: false,
+        tess_samples: 0,
+        tess_warmup: 0,
+        tess_budget_ms: 0,
         memory_limit: None,
         interrupt: Default::default(),
     };
@@ -221,6 +224,215 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
     if let Some(path) = &args.csv {
         let mut w = csv::Writer::from_path(path)?;
         w.write_record(["round", "in_process_ns", "worker_ns", "ratio", "null_ns"])?;
+        for row in csv_rows {
+            w.write_record(row)?;
+        }
+        w.flush()?;
+    }
+    Ok(())
+}
+
+/// Median time (ns) of lyon tessellating every fill of `scene` in this process, building the
+/// same vertex and index buffers as the lyon plugin.
+fn lyon_direct_round(
+    scene: &vgpu_plugin_api::Scene,
+    tolerance: f32,
+    samples: usize,
+) -> Result<(f64, usize)> {
+    use lyon::tessellation::{
+        BuffersBuilder, FillOptions, FillTessellator, FillVertex, VertexBuffers,
+    };
+    use vgpu_plugin_api::{Command, FillRule, Mesh, Point, Verb};
+    let mut tess = FillTessellator::new();
+    let mut once = || -> Result<usize> {
+        let mut meshes: Vec<Mesh> = Vec::new();
+        let mut triangles = 0;
+        for (i, cmd) in scene.commands.iter().enumerate() {
+            let Command::Fill(f) = cmd else { continue };
+            let path = &scene.paths[f.path as usize];
+            let mut b = lyon::path::Path::builder().with_svg();
+            let mut k = 0;
+            let p = |k: usize| lyon::math::point(path.points[k].x, path.points[k].y);
+            for v in path.verbs.iter() {
+                match *v {
+                    Verb::MOVE_TO => {
+                        b.move_to(p(k));
+                        k += 1;
+                    }
+                    Verb::LINE_TO => {
+                        b.line_to(p(k));
+                        k += 1;
+                    }
+                    Verb::QUAD_TO => {
+                        b.quadratic_bezier_to(p(k), p(k + 1));
+                        k += 2;
+                    }
+                    Verb::CUBIC_TO => {
+                        b.cubic_bezier_to(p(k), p(k + 1), p(k + 2));
+                        k += 3;
+                    }
+                    _ => b.close(),
+                }
+            }
+            let lp = b.build();
+            let rule = if f.rule == FillRule::EVEN_ODD {
+                lyon::tessellation::FillRule::EvenOdd
+            } else {
+                lyon::tessellation::FillRule::NonZero
+            };
+            let mut buffers: VertexBuffers<Point, u32> = VertexBuffers::new();
+            tess.tessellate_path(
+                &lp,
+                &FillOptions::tolerance(tolerance).with_fill_rule(rule),
+                &mut BuffersBuilder::new(&mut buffers, |v: FillVertex| Point {
+                    x: v.position().x,
+                    y: v.position().y,
+                }),
+            )
+            .map_err(|e| anyhow::anyhow!("lyon: {e:?}"))?;
+            triangles += buffers.indices.len() / 3;
+            meshes.push(Mesh {
+                command: i as u32,
+                vertices: buffers.vertices.into(),
+                indices: buffers.indices.into(),
+            });
+        }
+        std::hint::black_box(&meshes);
+        Ok(triangles)
+    };
+    let triangles = once()?;
+    once()?;
+    let mut times = Vec::with_capacity(samples);
+    for _ in 0..samples {
+        let t = Instant::now();
+        once()?;
+        times.push(t.elapsed().as_nanos() as f64);
+    }
+    Ok((estimate(&times).expect("samples > 0").median, triangles))
+}
+
+/// Median time (ns) and triangles of the lyon plugin on the scene, fills only, via a worker.
+fn lyon_worker_round(
+    plugin: &LoadedPlugin,
+    scenes: &[SceneEntry],
+    tolerance: f64,
+    samples: usize,
+) -> Result<(f64, usize)> {
+    let plugins = std::slice::from_ref(plugin);
+    let knobs = vec![
+        ("tolerance".to_string(), tolerance.to_string()),
+        ("strokes".to_string(), "off".to_string()),
+    ];
+    let suite = plan::TessSuite {
+        name: "tessellate",
+        scenes: &[0],
+        settings: &[],
+        measure_error: false,
+    };
+    let jobs = plan::plan_tessellation(&[(0, plugin)], scenes, &suite, &knobs, 0)?;
+    let dir = tempfile::tempdir()?;
+    let options = RunOptions {
+        samples: SampleCounts::default(),
+        timeout: std::time::Duration::from_secs(300),
+        init: Default::default(),
+        run_dir: dir.path().to_path_buf(),
+        save_images: false,
+        tess_samples: samples,
+        tess_warmup: 1,
+        tess_budget_ms: u64::MAX / 4,
+        memory_limit: None,
+        interrupt: Default::default(),
+    };
+    let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
+    let row = &rows[0];
+    match (&row.tessellate, row.triangles) {
+        (Some(e), Some(t)) if row.is_ok() => Ok((e.median, t)),
+        _ => bail!("{} failed: {}", row.label.plugin, row.status),
+    }
+}
+
+/// Runs `host bench-tessellation` and prints the table.
+pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()> {
+    let scene_path = match &args.scene {
+        Some(p) => p.clone(),
+        None => workspace_root()
+            .map(|r| r.join("../shared/corpus/thesis/Ghostscript_Tiger.svg"))
+            .filter(|p| p.is_file())
+            .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene")?,
+    };
+    let reg = plugin_args.registry(&[]);
+    let lyon = reg
+        .select(&["lyon".to_string()], Role::Tessellator)?
+        .remove(0);
+    let name = scene_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let scenes = plan::load_scenes(
+        &[(name.clone(), scene_path.clone())],
+        &SceneOptions::default(),
+    );
+    let loaded = scenes[0]
+        .loaded
+        .as_ref()
+        .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
+    let fills = loaded
+        .scene
+        .commands
+        .iter()
+        .filter(|c| matches!(c, vgpu_plugin_api::Command::Fill(_)))
+        .count();
+    println!(
+        "scene {name}: {fills} filled paths, tolerance {}, {} calls per round, {} rounds",
+        args.tolerance, args.samples, args.rounds
+    );
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header(["round", "in-process ms", "plugin ms", "ratio", "triangles"]);
+    let (mut ratios, mut direct, mut plugin) = (vec![], vec![], vec![]);
+    let mut csv_rows = vec![];
+    for round in 0..args.rounds.max(1) {
+        let (d, td) = lyon_direct_round(&loaded.scene, args.tolerance as f32, args.samples.max(1))?;
+        let (p, tp) = lyon_worker_round(&lyon, &scenes, args.tolerance, args.samples.max(1))?;
+        if td != tp {
+            bail!("in-process lyon made {td} triangles, the plugin {tp}: not the same work");
+        }
+        t.add_row([
+            round.to_string(),
+            format!("{:.3}", d / 1e6),
+            format!("{:.3}", p / 1e6),
+            format!("{:.4}", p / d),
+            td.to_string(),
+        ]);
+        csv_rows.push([
+            round.to_string(),
+            d.to_string(),
+            p.to_string(),
+            (p / d).to_string(),
+            td.to_string(),
+        ]);
+        ratios.push(p / d);
+        direct.push(d);
+        plugin.push(p);
+    }
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        quantile(v, 0.5)
+    };
+    let (d, p, r) = (med(&mut direct), med(&mut plugin), med(&mut ratios));
+    t.add_row([
+        "median".into(),
+        format!("{:.3}", d / 1e6),
+        format!("{:.3}", p / 1e6),
+        format!("{r:.4}"),
+        String::new(),
+    ]);
+    println!("{t}");
+    let verdict = if r <= 1.05 { "within" } else { "OVER" };
+    println!("plugin / in-process tessellation median ratio: {r:.4} ({verdict} the 1.05 target)");
+    if let Some(path) = &args.csv {
+        let mut w = csv::Writer::from_path(path)?;
+        w.write_record(["round", "in_process_ns", "plugin_ns", "ratio", "triangles"])?;
         for row in csv_rows {
             w.write_record(row)?;
         }

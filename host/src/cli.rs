@@ -13,7 +13,8 @@ use vgpu_plugin_api::{InitOptions, Property};
 
 use crate::discover::{self, DiscoverOptions};
 use crate::event::Fanout;
-use crate::load::{Registry, Role};
+use crate::generate::{self, GenerateOptions, Primitive};
+use crate::load::{LoadedPlugin, Registry};
 use crate::machine::MachineInfo;
 use crate::plan::{self, PlanOptions};
 use crate::protocol::SampleCounts;
@@ -55,6 +56,10 @@ pub enum Commands {
     Scenes(ScenesArgs),
     /// Measure the host's own cost: resvg in-process vs through the worker, and a null plugin.
     BenchOverhead(BenchArgs),
+    /// Measure the tessellator path's cost: lyon in-process vs through the lyon plugin.
+    BenchTessellation(BenchTessArgs),
+    /// Write SVG scenes of N primitives of a kind (deterministic for a seed).
+    Generate(GenerateArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -117,6 +122,22 @@ pub struct RunArgs {
     /// Folder the run's results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// Suites to run (repeatable): `render` (renderers), `tessellate`, `scaling`, `tolerance`
+    /// (tessellators). Default: all of them.
+    #[arg(long = "suite", value_name = "SUITE", value_parser = ["render", "tessellate", "scaling", "tolerance"])]
+    pub suites: Vec<String>,
+    /// Largest primitive count of the scaling suite.
+    #[arg(long, default_value_t = 100_000)]
+    pub scaling_max: usize,
+    /// Timed calls per tessellation job.
+    #[arg(long, default_value_t = 10)]
+    pub tess_samples: usize,
+    /// Discarded tessellation calls before the timed ones.
+    #[arg(long, default_value_t = 2)]
+    pub tess_warmup: usize,
+    /// Milliseconds after which a tessellation job stops sampling (it takes at least 3).
+    #[arg(long, default_value_t = 300)]
+    pub tess_budget_ms: u64,
     /// Do not write each job's last frame to images/.
     #[arg(long)]
     pub no_images: bool,
@@ -129,6 +150,37 @@ pub struct RunArgs {
     #[arg(long, value_name = "RUN_DIR")]
     #[serde(skip)]
     pub resume: Option<PathBuf>,
+}
+
+/// Which suites a run has.
+#[derive(Debug, Clone, Copy)]
+pub struct Suites {
+    /// The renderer suite.
+    pub render: bool,
+    /// Tessellation of the scenes.
+    pub tessellate: bool,
+    /// Tessellation time against primitive count.
+    pub scaling: bool,
+    /// Tessellation against tolerance.
+    pub tolerance: bool,
+}
+
+impl Suites {
+    /// From `--suite` values; none means all.
+    pub fn from_args(names: &[String]) -> Suites {
+        let on = |n: &str| names.is_empty() || names.iter().any(|s| s == n);
+        Suites {
+            render: on("render"),
+            tessellate: on("tessellate"),
+            scaling: on("scaling"),
+            tolerance: on("tolerance"),
+        }
+    }
+
+    /// Whether any tessellator suite is on.
+    pub fn any_tessellation(&self) -> bool {
+        self.tessellate || self.scaling || self.tolerance
+    }
 }
 
 /// A worker memory limit.
@@ -212,6 +264,49 @@ pub struct BenchArgs {
     /// Write the table as CSV here too.
     #[arg(long)]
     pub csv: Option<PathBuf>,
+}
+
+/// `host bench-tessellation`.
+#[derive(Debug, Args)]
+pub struct BenchTessArgs {
+    /// The scene. Default: the thesis' Ghostscript_Tiger.svg from ../shared/corpus.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Tessellation tolerance.
+    #[arg(long, default_value_t = 0.1)]
+    pub tolerance: f64,
+    /// Timed calls per round.
+    #[arg(long, default_value_t = 50)]
+    pub samples: usize,
+    /// Rounds; in-process and plugin measurements alternate.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
+    /// Write the table as CSV here too.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+/// `host generate`.
+#[derive(Debug, Args)]
+pub struct GenerateArgs {
+    /// Primitive kind.
+    #[arg(long, value_enum)]
+    pub kind: Primitive,
+    /// How many primitives (repeatable or comma-separated: one file per count).
+    #[arg(long = "count", value_delimiter = ',', required = true)]
+    pub counts: Vec<usize>,
+    /// Seed of positions, rotations and colours.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Canvas side in pixels.
+    #[arg(long, default_value_t = 512.0)]
+    pub size: f64,
+    /// Radius of each primitive in pixels.
+    #[arg(long, default_value_t = 8.0)]
+    pub scale: f64,
+    /// Output file (one count) or folder (`<kind>-<count>.svg` per count).
+    #[arg(short, long)]
+    pub out: PathBuf,
 }
 
 /// `host worker`.
@@ -307,9 +402,37 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Run(args) => run(&cli.plugins, &args),
         Commands::Scenes(args) => scenes(&args),
         Commands::BenchOverhead(args) => crate::bench::overhead(&cli.plugins, &args),
+        Commands::BenchTessellation(args) => crate::bench::tessellation(&cli.plugins, &args),
+        Commands::Generate(args) => generate_files(&args),
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
     }
+}
+
+fn generate_files(args: &GenerateArgs) -> Result<()> {
+    let one = args.counts.len() == 1 && args.out.extension().is_some();
+    if !one {
+        std::fs::create_dir_all(&args.out)
+            .with_context(|| format!("cannot create {}", args.out.display()))?;
+    }
+    for &n in &args.counts {
+        let options = GenerateOptions {
+            kind: args.kind,
+            count: n,
+            seed: args.seed,
+            size: args.size,
+            scale: args.scale,
+        };
+        let path = if one {
+            args.out.clone()
+        } else {
+            args.out.join(format!("{}-{n}.svg", args.kind.name()))
+        };
+        std::fs::write(&path, generate::generate(&options))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("{}", path.display());
+    }
+    Ok(())
 }
 
 fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
@@ -508,30 +631,131 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             bail!("{}: {}", r.path.display(), r.error);
         }
     }
-    let renderers = reg.select(&args.plugins, Role::Renderer)?;
-    if renderers.is_empty() {
-        bail!("no renderer plugins found (build them with `cargo build --release --workspace`, or see `host list`)");
+    let plugins = reg.select_any(&args.plugins)?;
+    let suites = Suites::from_args(&args.suites);
+    let renderers: Vec<(usize, &LoadedPlugin)> = plugins
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.renderer.is_some() && suites.render)
+        .collect();
+    let tessellators: Vec<(usize, &LoadedPlugin)> = plugins
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.tessellator.is_some() && suites.any_tessellation())
+        .collect();
+    if renderers.is_empty() && tessellators.is_empty() {
+        bail!("no plugins to run for the selected suites (build them with `cargo build --release --workspace`, or see `host list`)");
     }
+    plan::check_knob_names(&plugins, &args.knobs)?;
     let roots = args.scenes.roots()?;
     let files = plan::scene_files(&roots);
     if files.is_empty() {
         bail!("no .svg files in {roots:?}");
     }
-    let scenes = plan::load_scenes(&files, &args.scenes.options());
+    let (run_dir, resumed) = match resumed {
+        Some((dir, info, _)) => (dir, Some(info)),
+        None => (create_run_dir(&args.out)?.1, None),
+    };
+    let mut scenes = plan::load_scenes(&files, &args.scenes.options());
     for s in &scenes {
         if let Err(e) = &s.loaded {
             eprintln!("host: {}: {e}", s.path.display());
         }
     }
+    let asset_scenes: Vec<usize> = (0..scenes.len()).collect();
+    let scaling_scenes = if suites.scaling && !tessellators.is_empty() {
+        generated_scenes(
+            &run_dir.join("generated/scaling"),
+            &scaling_counts(args.scaling_max),
+            &Primitive::ALL,
+            1,
+            &args.scenes,
+            &mut scenes,
+        )?
+    } else {
+        vec![]
+    };
+    let tolerance_scenes = if suites.tolerance && !tessellators.is_empty() {
+        let curves = [Primitive::Quad, Primitive::Cubic, Primitive::Bezigon];
+        generated_scenes(
+            &run_dir.join("generated/tolerance"),
+            &[20],
+            &curves,
+            2,
+            &args.scenes,
+            &mut scenes,
+        )?
+    } else {
+        vec![]
+    };
     let plan_options = PlanOptions {
         size: args.size.max(1),
         knobs: args.knobs.clone(),
     };
-    let jobs = plan::plan(&renderers, &scenes, &plan_options)?;
+    let render_plugins: Vec<LoadedPlugin> = renderers.iter().map(|(_, p)| (*p).clone()).collect();
+    let mut jobs = plan::plan_render(
+        &render_plugins,
+        &scenes[..asset_scenes.len()],
+        &plan_options,
+    )?;
+    for (job, (pi, _)) in jobs.iter_mut().zip(
+        renderers
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(*r, asset_scenes.len())),
+    ) {
+        job.plugin = pi;
+    }
+    let sweep: Vec<(String, String)> = TOLERANCE_SWEEP
+        .iter()
+        .map(|t| ("tolerance".to_string(), t.to_string()))
+        .collect();
+    let tess_suites = [
+        (
+            suites.tessellate,
+            plan::TessSuite {
+                name: "tessellate",
+                scenes: &asset_scenes,
+                settings: &[],
+                measure_error: false,
+            },
+        ),
+        (
+            suites.scaling,
+            plan::TessSuite {
+                name: "scaling",
+                scenes: &scaling_scenes,
+                settings: &[],
+                measure_error: false,
+            },
+        ),
+        (
+            suites.tolerance,
+            plan::TessSuite {
+                name: "tolerance",
+                scenes: &tolerance_scenes,
+                settings: &sweep,
+                measure_error: true,
+            },
+        ),
+    ];
+    for (on, suite) in &tess_suites {
+        if *on {
+            let more = plan::plan_tessellation(
+                &tessellators,
+                &scenes,
+                suite,
+                &args.knobs,
+                jobs.len() as u64,
+            )?;
+            jobs.extend(more);
+        }
+    }
+    let plugin_list = plugins.clone();
+    let renderers = plugin_list;
     let machine = MachineInfo::collect();
     let memory_limit = args.memory_limit.bytes(machine.memory_bytes);
-    let (run_dir, mut info, done) = match resumed {
-        Some((dir, mut info, _)) => {
+    let (run_dir, mut info, done) = match resumed.map(|info| (run_dir.clone(), info)) {
+        Some((dir, mut info)) => {
             let done = report::read_rows(&dir.join("measurements.jsonl"))?;
             for row in &done {
                 let same = jobs.get(row.label.job.0 as usize).is_some_and(|j| {
@@ -559,12 +783,32 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             (dir, info, done)
         }
         None => {
-            let (run_id, run_dir) = create_run_dir(&args.out)?;
+            let run_id = run_dir
+                .file_name()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
             let info = new_run_info(run_id, args, machine, &renderers, &scenes)?;
             (run_dir, info, Vec::new())
         }
     };
     info.write(&run_dir)?;
+    let profile: Vec<report::ProfileLine<'_>> = scenes
+        .iter()
+        .map(|s| report::ProfileLine {
+            scene: &s.name,
+            profile: s
+                .loaded
+                .as_ref()
+                .ok()
+                .map(|l| crate::scene::profile(&l.scene)),
+            features: s
+                .loaded
+                .as_ref()
+                .map(|l| l.scene.features.names())
+                .unwrap_or_default(),
+        })
+        .collect();
+    report::write_profile_csv(&run_dir.join("profile.csv"), &profile)?;
     let interrupt = Arc::new(AtomicBool::new(false));
     {
         let flag = interrupt.clone();
@@ -586,6 +830,9 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         init: args.scenes.init_options(),
         run_dir: run_dir.clone(),
         save_images: !args.no_images,
+        tess_samples: args.tess_samples,
+        tess_warmup: args.tess_warmup,
+        tess_budget_ms: args.tess_budget_ms,
         memory_limit,
         interrupt,
     };
@@ -626,6 +873,112 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     Ok(())
 }
 
+/// The knob values as text.
+fn knob_map(knobs: &[vgpu_plugin_api::KnobSetting]) -> std::collections::BTreeMap<String, String> {
+    knobs
+        .iter()
+        .map(|k| (k.name.to_string(), k.value.to_string()))
+        .collect()
+}
+
+/// One record per role a plugin plays.
+fn plugin_records(p: &LoadedPlugin, overrides: &[(String, String)]) -> Vec<PluginRecord> {
+    let mut out = Vec::new();
+    if let Some(r) = &p.renderer {
+        out.push(PluginRecord {
+            name: r.name.to_string(),
+            role: "renderer".into(),
+            version: r.version.to_string(),
+            kind: r.kind.name().into(),
+            input: r.input.name().into(),
+            path: p.path.clone(),
+            features: r.features.names(),
+            knobs: knob_map(&plan::knob_settings(r, overrides).unwrap_or_default()),
+            device: Default::default(),
+        });
+    }
+    if let Some(t) = &p.tessellator {
+        let mut features = vec![];
+        if t.fill {
+            features.push("fill".to_string());
+        }
+        if t.stroke {
+            features.push("stroke".to_string());
+        }
+        out.push(PluginRecord {
+            name: t.name.to_string(),
+            role: "tessellator".into(),
+            version: t.version.to_string(),
+            kind: "cpu".into(),
+            input: "scene".into(),
+            path: p.path.clone(),
+            features,
+            knobs: knob_map(&plan::tess_knob_settings(t, overrides).unwrap_or_default()),
+            device: Default::default(),
+        });
+    }
+    out
+}
+
+/// The tolerances of the tolerance sweep.
+pub const TOLERANCE_SWEEP: [f64; 7] = [1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.001];
+
+/// Primitive counts of the scaling suite: a low series 1..1000 and a high series 1000..max,
+/// log-spaced (1, 2, 5 per decade).
+pub fn scaling_counts(max: usize) -> Vec<usize> {
+    let mut out = vec![];
+    let mut decade = 1usize;
+    while decade <= max {
+        for m in [1, 2, 5] {
+            let n = decade * m;
+            if n <= max {
+                out.push(n);
+            }
+        }
+        decade *= 10;
+    }
+    out
+}
+
+/// Generates scenes of each kind and count into `dir` and loads them into `scenes`; returns
+/// their indices.
+fn generated_scenes(
+    dir: &Path,
+    counts: &[usize],
+    kinds: &[Primitive],
+    seed: u64,
+    scene_args: &SceneArgs,
+    scenes: &mut Vec<plan::SceneEntry>,
+) -> Result<Vec<usize>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut files = vec![];
+    let mut meta = vec![];
+    for &kind in kinds {
+        for &n in counts {
+            let path = dir.join(format!("{}-{n}.svg", kind.name()));
+            std::fs::write(
+                &path,
+                generate::generate(&GenerateOptions::new(kind, n, seed)),
+            )
+            .with_context(|| format!("cannot write {}", path.display()))?;
+            let name = format!(
+                "{}/{}-{n}.svg",
+                dir.file_name().unwrap_or_default().to_string_lossy(),
+                kind.name()
+            );
+            files.push((name, path));
+            meta.push((kind, n));
+        }
+    }
+    let first = scenes.len();
+    let mut loaded = plan::load_scenes(&files, &scene_args.options());
+    for (entry, m) in loaded.iter_mut().zip(meta) {
+        entry.generated = Some(m);
+    }
+    scenes.extend(loaded);
+    Ok((first..scenes.len()).collect())
+}
+
 fn new_run_info(
     run_id: String,
     args: &RunArgs,
@@ -656,23 +1009,7 @@ fn new_run_info(
         .collect(),
         plugins: renderers
             .iter()
-            .map(|p| {
-                let r = p.renderer.as_ref().expect("renderers only");
-                let knobs = plan::knob_settings(r, &args.knobs).unwrap_or_default();
-                PluginRecord {
-                    name: r.name.to_string(),
-                    version: r.version.to_string(),
-                    kind: r.kind.name().into(),
-                    input: r.input.name().into(),
-                    path: p.path.clone(),
-                    features: r.features.names(),
-                    knobs: knobs
-                        .iter()
-                        .map(|k| (k.name.to_string(), k.value.to_string()))
-                        .collect(),
-                    device: Default::default(),
-                }
-            })
+            .flat_map(|p| plugin_records(p, &args.knobs))
             .collect(),
         scenes: scenes
             .iter()

@@ -9,20 +9,21 @@
 //! Each stage takes the previous stage's type and never calls back up the chain. Analysis is
 //! pure; reporting reads rows and events only; the worker knows nothing of reporting.
 
-pub mod analyze;
-pub mod bench;
-pub mod cli;
 pub mod discover;
-pub mod event;
 pub mod load;
-pub mod machine;
-pub mod measure;
+pub mod scene;
+pub mod generate;
 pub mod plan;
 pub mod protocol;
-pub mod report;
 pub mod runner;
-pub mod scene;
 pub mod worker;
+pub mod measure;
+pub mod analyze;
+pub mod event;
+pub mod report;
+pub mod machine;
+pub mod bench;
+pub mod cli;
 
 /// The host's version.
 pub const HOST_VERSION: &str = env!("CARGO_PKG_VERSION");

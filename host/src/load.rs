@@ -430,6 +430,69 @@ pub enum Role {
 }
 
 impl Registry {
+    /// Plugins named on the command line, by name (of any role) or path; every renderer and
+    /// tessellator when `names` is empty. A plugin is listed once.
+    pub fn select_any(&self, names: &[String]) -> Result<Vec<LoadedPlugin>, SelectError> {
+        let usable = |p: &&LoadedPlugin| p.renderer.is_some() || p.tessellator.is_some();
+        if names.is_empty() {
+            return Ok(self.plugins.iter().filter(usable).cloned().collect());
+        }
+        let mut out: Vec<LoadedPlugin> = Vec::new();
+        for name in names {
+            let as_path = std::fs::canonicalize(name).ok();
+            let hits: Vec<&LoadedPlugin> = self
+                .plugins
+                .iter()
+                .filter(usable)
+                .filter(|p| {
+                    Registry::name_of(p, Role::Renderer) == Some(name.as_str())
+                        || Registry::name_of(p, Role::Tessellator) == Some(name.as_str())
+                        || as_path.as_deref() == Some(p.path.as_path())
+                })
+                .collect();
+            match hits.len() {
+                0 => {
+                    let mut known: Vec<&str> = self
+                        .plugins
+                        .iter()
+                        .flat_map(|p| {
+                            [
+                                Registry::name_of(p, Role::Renderer),
+                                Registry::name_of(p, Role::Tessellator),
+                            ]
+                        })
+                        .flatten()
+                        .collect();
+                    known.sort();
+                    known.dedup();
+                    return Err(SelectError::NotFound {
+                        name: name.clone(),
+                        role: "plugin",
+                        known: if known.is_empty() {
+                            "none".into()
+                        } else {
+                            known.join(", ")
+                        },
+                    });
+                }
+                1 => {
+                    if !out.iter().any(|p| p.path == hits[0].path) {
+                        out.push(hits[0].clone());
+                    }
+                }
+                _ => {
+                    let paths: Vec<String> =
+                        hits.iter().map(|p| p.path.display().to_string()).collect();
+                    return Err(SelectError::Ambiguous {
+                        name: name.clone(),
+                        paths: paths.join(", "),
+                    });
+                }
+            }
+        }
+        Ok(out)
+    }
+
     /// Loads every candidate, each in its own probe process, in parallel.
     pub fn load_all(candidates: &[PluginCandidate]) -> Registry {
         let mut reg = Registry::default();

@@ -5,8 +5,27 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use crate::analyze::geometry;
 use crate::analyze::{estimate, Estimate};
-use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage};
+use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage, TessSamples};
+
+/// The largest outline error over every fill mesh of a scene (path units); truth is sampled
+/// with chords 1/100 of the tessellation's smallest feature of interest (at most 1e-5).
+fn fill_error(scene: &vgpu_plugin_api::Scene, meshes: &[vgpu_plugin_api::Mesh]) -> Option<f64> {
+    let mut worst: Option<f64> = None;
+    for m in meshes {
+        let Some(vgpu_plugin_api::Command::Fill(f)) = scene.commands.get(m.command as usize) else {
+            continue;
+        };
+        let Some(path) = scene.paths.get(f.path as usize) else {
+            continue;
+        };
+        if let Some(e) = geometry::fill_error(path, m, 1e-5) {
+            worst = Some(worst.map_or(e, |w: f64| w.max(e)));
+        }
+    }
+    worst
+}
 
 /// How a job ended. Displayed as the `status` column.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -95,10 +114,23 @@ pub struct JobLabel {
     pub scene_path: PathBuf,
     /// Knob values, as text.
     pub knobs: BTreeMap<String, String>,
-    /// Output width.
+    /// Output width (render jobs).
     pub width: u32,
-    /// Output height.
+    /// Output height (render jobs).
     pub height: u32,
+    /// `render`, `tessellate`, `scaling` or `tolerance`.
+    #[serde(default = "render_suite")]
+    pub suite: String,
+    /// Generated scenes: the primitive kind.
+    #[serde(default)]
+    pub primitive: Option<String>,
+    /// Generated scenes: how many primitives.
+    #[serde(default)]
+    pub primitives: Option<usize>,
+}
+
+fn render_suite() -> String {
+    "render".into()
 }
 
 /// One measured (or failed) job: a line of `measurements.jsonl`.
@@ -139,6 +171,25 @@ pub struct Row {
     pub device: BTreeMap<String, String>,
     /// The last frame, relative to the run folder.
     pub image: Option<String>,
+    /// Tessellation: instance creation (ns).
+    #[serde(default)]
+    pub create_ns: Option<u64>,
+    /// Tessellation: the first call (ns).
+    #[serde(default)]
+    pub cold_ns: Option<u64>,
+    /// Tessellation: timed calls (ns).
+    #[serde(default)]
+    pub tessellate: Option<Estimate>,
+    /// Tessellation: vertices of the output.
+    #[serde(default)]
+    pub vertices: Option<usize>,
+    /// Tessellation: triangles of the output.
+    #[serde(default)]
+    pub triangles: Option<usize>,
+    /// Tolerance sweep: the largest distance between a fill's mesh outline and its true
+    /// outline, in path units.
+    #[serde(default)]
+    pub error: Option<f64>,
 }
 
 fn series(v: &[u64]) -> Option<Estimate> {
@@ -167,7 +218,37 @@ impl Row {
             counters: BTreeMap::new(),
             device: BTreeMap::new(),
             image: None,
+            create_ns: None,
+            cold_ns: None,
+            tessellate: None,
+            vertices: None,
+            triangles: None,
+            error: None,
         }
+    }
+
+    /// A row from a finished tessellation; `scene` is given when the geometric error should be
+    /// measured (the samples then carry meshes).
+    pub fn tessellated(
+        label: JobLabel,
+        s: TessSamples,
+        scene: Option<&vgpu_plugin_api::Scene>,
+    ) -> Row {
+        let mut row = Row::failed(label, &Status::Ok, None);
+        row.create_ns = Some(s.create_ns);
+        row.cold_ns = Some(s.cold_ns);
+        row.tessellate = series(&s.times_ns);
+        row.vertices = Some(s.vertices);
+        row.triangles = Some(s.triangles);
+        row.counters = s
+            .counters
+            .into_iter()
+            .map(|c| (c.name.into(), c.value))
+            .collect();
+        if let (Some(scene), Some(meshes)) = (scene, &s.meshes) {
+            row.error = fill_error(scene, meshes);
+        }
+        row
     }
 
     /// A row from a finished measurement.
@@ -198,6 +279,14 @@ impl Row {
     /// Whether the job measured successfully.
     pub fn is_ok(&self) -> bool {
         self.status_kind == "ok"
+    }
+
+    /// Milliseconds of the main timing: wet frames for render jobs, calls for tessellation.
+    pub fn main_median_ms(&self) -> Option<f64> {
+        self.wet
+            .as_ref()
+            .or(self.tessellate.as_ref())
+            .map(|e| e.median / 1e6)
     }
 
     /// Cold first frame: first prepare + first render (ns).

@@ -6,10 +6,12 @@ use std::path::{Path, PathBuf};
 
 use vgpu_plugin_api::{KnobSetting, KnobValue, RendererInfo};
 
+use crate::generate::Primitive;
 use crate::load::LoadedPlugin;
 use crate::measure::{JobLabel, Status};
 use crate::protocol::JobId;
 use crate::scene::{self, LoadedScene, SceneError};
+use vgpu_plugin_api::{Command, TessellatorInfo};
 
 /// A scene of the run: where it came from and what loading it gave.
 #[derive(Debug)]
@@ -20,6 +22,8 @@ pub struct SceneEntry {
     pub path: PathBuf,
     /// The lowered scene, or why it could not be loaded.
     pub loaded: Result<LoadedScene, SceneError>,
+    /// For generated scenes: the primitive kind and count.
+    pub generated: Option<(Primitive, usize)>,
 }
 
 /// Lists the SVG files under each folder (recursively), sorted; a file is taken as is.
@@ -71,13 +75,28 @@ pub fn load_scenes(files: &[(String, PathBuf)], options: &scene::SceneOptions) -
             name: name.clone(),
             path: path.clone(),
             loaded: scene::load_with(path, &fontdb, &options.resource_roots),
+            generated: None,
         })
         .collect()
+}
+
+/// What a job measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JobKind {
+    /// The renderer suite: init, cold, dry, wet, readback.
+    Render,
+    /// Tessellation timings; with `measure_error`, the geometric error of the fills too.
+    Tessellate {
+        /// Whether meshes come back for the error measurement.
+        measure_error: bool,
+    },
 }
 
 /// One planned job.
 #[derive(Clone, Debug)]
 pub struct Job {
+    /// What it measures.
+    pub kind: JobKind,
     /// Identity, as reported.
     pub label: JobLabel,
     /// Index into the run's renderer plugins.
@@ -112,8 +131,8 @@ pub enum PlanError {
         /// What is wrong.
         message: String,
     },
-    /// No selected renderer has the knob.
-    #[error("no selected renderer has a knob `{name}`")]
+    /// No selected plugin has the knob.
+    #[error("no selected plugin has a knob `{name}`")]
     UnknownKnob {
         /// Knob.
         name: String,
@@ -159,21 +178,33 @@ fn display(v: &KnobValue) -> String {
     v.to_string()
 }
 
-/// Plans every (renderer, scene) job, renderer by renderer.
-pub fn plan(
-    renderers: &[LoadedPlugin],
-    scenes: &[SceneEntry],
-    options: &PlanOptions,
-) -> Result<Vec<Job>, PlanError> {
-    for (name, _) in &options.knobs {
-        let known = renderers
-            .iter()
-            .filter_map(|p| p.renderer.as_ref())
-            .any(|r| r.knobs.iter().any(|k| k.name.as_str() == name));
+/// Checks that every `--knob` name belongs to at least one selected plugin.
+pub fn check_knob_names(
+    plugins: &[LoadedPlugin],
+    knobs: &[(String, String)],
+) -> Result<(), PlanError> {
+    for (name, _) in knobs {
+        let known = plugins.iter().any(|p| {
+            p.renderer
+                .iter()
+                .any(|r| r.knobs.iter().any(|k| k.name.as_str() == name))
+                || p.tessellator
+                    .iter()
+                    .any(|t| t.knobs.iter().any(|k| k.name.as_str() == name))
+        });
         if !known {
             return Err(PlanError::UnknownKnob { name: name.clone() });
         }
     }
+    Ok(())
+}
+
+/// Plans every (renderer, scene) job, renderer by renderer.
+pub fn plan_render(
+    renderers: &[LoadedPlugin],
+    scenes: &[SceneEntry],
+    options: &PlanOptions,
+) -> Result<Vec<Job>, PlanError> {
     let mut jobs = Vec::new();
     for (pi, plugin) in renderers.iter().enumerate() {
         let info = plugin.renderer.as_ref().expect("renderers only");
@@ -201,12 +232,139 @@ pub fn plan(
                     knobs: knob_text(&knobs),
                     width,
                     height,
+                    suite: "render".into(),
+                    primitive: entry.generated.map(|g| g.0.name().to_string()),
+                    primitives: entry.generated.map(|g| g.1),
                 },
+                kind: JobKind::Render,
                 plugin: pi,
                 scene: si,
                 knobs: knobs.clone(),
                 settled,
             });
+        }
+    }
+    Ok(jobs)
+}
+
+/// The knob settings for one tessellator: defaults, then the command line, then `extra`.
+pub fn tess_knob_settings(
+    info: &TessellatorInfo,
+    overrides: &[(String, String)],
+) -> Result<Vec<KnobSetting>, PlanError> {
+    info.knobs
+        .iter()
+        .map(|spec| {
+            let value = match overrides
+                .iter()
+                .rev()
+                .find(|(n, _)| n == spec.name.as_str())
+            {
+                Some((_, text)) => spec
+                    .kind
+                    .parse(text)
+                    .map_err(|message| PlanError::BadKnob {
+                        plugin: info.name.to_string(),
+                        name: spec.name.to_string(),
+                        message,
+                    })?,
+                None => spec.kind.default_value(),
+            };
+            Ok(KnobSetting::new(spec.name.as_str(), value))
+        })
+        .collect()
+}
+
+/// Why a tessellator cannot take a scene, if it cannot.
+fn tess_unsupported(info: &TessellatorInfo, s: &vgpu_plugin_api::Scene) -> Option<Status> {
+    let fills = s.commands.iter().any(|c| matches!(c, Command::Fill(_)));
+    let strokes = s.commands.iter().any(|c| matches!(c, Command::Stroke(_)));
+    if !fills && !strokes {
+        return Some(Status::Unsupported(vec!["fill or stroke".into()]));
+    }
+    if !fills && strokes && !info.stroke {
+        return Some(Status::Unsupported(vec!["stroke".into()]));
+    }
+    if fills && !strokes && !info.fill {
+        return Some(Status::Unsupported(vec!["fill".into()]));
+    }
+    None
+}
+
+/// One tessellation suite to plan.
+pub struct TessSuite<'a> {
+    /// `tessellate`, `scaling` or `tolerance`.
+    pub name: &'a str,
+    /// The scenes (indices into the run's scenes).
+    pub scenes: &'a [usize],
+    /// Knob values set per job on top of the command line (`tolerance` for the sweep); each
+    /// entry makes one job per scene. Empty means one job with the plain settings.
+    pub settings: &'a [(String, String)],
+    /// Whether the geometric error is measured.
+    pub measure_error: bool,
+}
+
+/// Plans tessellation jobs: every tessellator on every scene of the suite. `first_id` is the
+/// next free job id. Tessellators lacking a knob a setting needs are skipped for that suite.
+pub fn plan_tessellation(
+    tessellators: &[(usize, &LoadedPlugin)],
+    scenes: &[SceneEntry],
+    suite: &TessSuite<'_>,
+    overrides: &[(String, String)],
+    first_id: u64,
+) -> Result<Vec<Job>, PlanError> {
+    let mut jobs = Vec::new();
+    for &(pi, plugin) in tessellators {
+        let info = plugin.tessellator.as_ref().expect("tessellators only");
+        let variants: Vec<Vec<(String, String)>> = if suite.settings.is_empty() {
+            vec![overrides.to_vec()]
+        } else {
+            let has = |name: &str| info.knobs.iter().any(|k| k.name.as_str() == name);
+            if !suite.settings.iter().all(|(n, _)| has(n)) {
+                continue;
+            }
+            suite
+                .settings
+                .iter()
+                .map(|kv| {
+                    let mut o = overrides.to_vec();
+                    o.push(kv.clone());
+                    o
+                })
+                .collect()
+        };
+        for over in variants {
+            let knobs = tess_knob_settings(info, &over)?;
+            for &si in suite.scenes {
+                let entry = &scenes[si];
+                let settled = match &entry.loaded {
+                    Err(e) => Some(Status::Error(format!("{}: {e}", entry.path.display()))),
+                    Ok(s) => tess_unsupported(info, &s.scene),
+                };
+                jobs.push(Job {
+                    label: JobLabel {
+                        job: JobId(first_id + jobs.len() as u64),
+                        plugin: info.name.to_string(),
+                        plugin_version: info.version.to_string(),
+                        plugin_path: plugin.path.clone(),
+                        scene: entry.name.clone(),
+                        scene_path: entry.path.clone(),
+                        knobs: knob_text(&knobs),
+                        width: 0,
+                        height: 0,
+                        suite: suite.name.to_string(),
+                        primitive: entry.generated.map(|g| g.0.name().to_string()),
+                        primitives: entry.generated.map(|g| g.1),
+                    },
+                    kind: JobKind::Tessellate {
+                        measure_error: suite.measure_error,
+                    },
+                    plugin: pi,
+                    scene: si,
+                    knobs: knobs.clone(),
+                    settled,
+                });
+            }
         }
     }
     Ok(jobs)

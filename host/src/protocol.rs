@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
-use vgpu_plugin_api::{Counter, InitOptions, KnobSetting, Property};
+use vgpu_plugin_api::{Counter, InitOptions, KnobSetting, Mesh, Property};
 
 /// A job's id, unique within a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -49,7 +49,7 @@ impl Default for SampleCounts {
 pub struct RenderJob {
     /// The job's id.
     pub job: JobId,
-    /// The lowered scene, serialized as JSON by the runner.
+    /// The lowered scene, serialized (bincode) by the runner.
     pub scene_file: PathBuf,
     /// Output width in pixels.
     pub width: u32,
@@ -65,12 +65,34 @@ pub struct RenderJob {
     pub image_out: Option<PathBuf>,
 }
 
+/// One tessellation job as the worker sees it.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TessJob {
+    /// The job's id.
+    pub job: JobId,
+    /// The lowered scene, serialized (bincode) by the runner.
+    pub scene_file: PathBuf,
+    /// Knob values passed to `tessellate`.
+    pub knobs: Vec<KnobSetting>,
+    /// Calls discarded before the timed ones.
+    pub warmup: usize,
+    /// Timed `tessellate` calls, at most.
+    pub samples: usize,
+    /// Once this many milliseconds of calls are spent, sampling stops (after at least 3), so
+    /// that huge scenes cost seconds, not minutes.
+    pub budget_ms: u64,
+    /// Whether the meshes of the last call are sent back (for geometry checks).
+    pub return_meshes: bool,
+}
+
 /// A request to a worker.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "request", rename_all = "snake_case")]
 pub enum Request {
     /// Measure one (renderer, scene, knobs) job.
     Render(RenderJob),
+    /// Measure one (tessellator, scene, knobs) job.
+    Tessellate(TessJob),
     /// Exit cleanly.
     Exit,
 }
@@ -91,6 +113,8 @@ pub enum Stage {
     Readback,
     /// `stats`.
     Stats,
+    /// `tessellate`.
+    Tessellate,
 }
 
 impl std::fmt::Display for Stage {
@@ -102,6 +126,7 @@ impl std::fmt::Display for Stage {
             Stage::Render => "render",
             Stage::Readback => "readback",
             Stage::Stats => "stats",
+            Stage::Tessellate => "tessellate",
         })
     }
 }
@@ -131,6 +156,35 @@ pub struct RenderSamples {
     pub premultiplied: bool,
     /// Where the last frame was written.
     pub image: Option<PathBuf>,
+}
+
+/// Raw timings of one tessellation job, in nanoseconds.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TessSamples {
+    /// Instance creation.
+    pub create_ns: u64,
+    /// The first `tessellate` call (cold caches, first allocations).
+    pub cold_ns: u64,
+    /// Timed `tessellate` calls.
+    pub times_ns: Vec<u64>,
+    /// Counters of the last call.
+    pub counters: Vec<Counter>,
+    /// Vertices over every mesh of the last call.
+    pub vertices: usize,
+    /// Triangles over every mesh of the last call.
+    pub triangles: usize,
+    /// The meshes of the last call, when asked for.
+    pub meshes: Option<Vec<Mesh>>,
+}
+
+/// The samples of a job of either kind.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Samples {
+    /// A render job.
+    Render(RenderSamples),
+    /// A tessellation job.
+    Tessellate(TessSamples),
 }
 
 /// What kind of failure ended a job inside the worker.
@@ -181,6 +235,6 @@ pub enum Reply {
         /// The job.
         job: JobId,
         /// Samples, or where it failed.
-        result: Result<RenderSamples, Failure>,
+        result: Result<Samples, Failure>,
     },
 }

@@ -10,9 +10,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::analyze::fit::{scaling_fits, ScalingPoint, THESIS_FITS};
 use crate::event::{Event, Reporter};
 use crate::machine::MachineInfo;
 use crate::measure::Row;
+use crate::scene::Profile;
 
 /// Writes straight-alpha RGBA8 as a PNG file.
 pub fn write_rgba_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std::io::Result<()> {
@@ -28,8 +30,11 @@ pub fn write_rgba_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std:
 /// A plugin as recorded in `run.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PluginRecord {
-    /// Renderer name.
+    /// Plugin name (of this role).
     pub name: String,
+    /// `renderer` or `tessellator`.
+    #[serde(default)]
+    pub role: String,
     /// Version.
     pub version: String,
     /// `cpu` or `gpu`.
@@ -241,6 +246,13 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "wet_stddev_ms",
         "wet_outliers",
         "readback_median_ms",
+        "suite",
+        "tess_median_ms",
+        "tess_ci_low_ms",
+        "tess_ci_high_ms",
+        "triangles",
+        "vertices",
+        "error",
         "counters",
     ])?;
     let opt = |v: Option<f64>| v.map(ms).unwrap_or_default();
@@ -282,7 +294,242 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 .map(|e| e.outliers.to_string())
                 .unwrap_or_default(),
             opt(r.readback.as_ref().map(|e| e.median)),
+            r.label.suite.clone(),
+            opt(r.tessellate.as_ref().map(|e| e.median)),
+            opt(r.tessellate.as_ref().map(|e| e.median_ci_low)),
+            opt(r.tessellate.as_ref().map(|e| e.median_ci_high)),
+            r.triangles.map(|v| v.to_string()).unwrap_or_default(),
+            r.vertices.map(|v| v.to_string()).unwrap_or_default(),
+            r.error.map(|v| format!("{v:.6}")).unwrap_or_default(),
             counters.join(" "),
+        ])?;
+    }
+    w.flush()
+}
+
+/// The scaling points of the rows (ok scaling rows with a count and a time).
+pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
+    rows.iter()
+        .filter(|r| r.label.suite == "scaling" && r.is_ok())
+        .filter_map(|r| {
+            Some(ScalingPoint {
+                plugin: r.label.plugin.clone(),
+                primitive: r.label.primitive.clone()?,
+                n: r.label.primitives?,
+                triangles: r.triangles?,
+                median_ms: r.tessellate.as_ref()?.median / 1e6,
+            })
+        })
+        .collect()
+}
+
+fn counter(r: &Row, name: &str) -> String {
+    r.counters
+        .get(name)
+        .map(|v| v.to_string())
+        .unwrap_or_default()
+}
+
+/// Writes `tessellation.csv`, `scaling.csv`, `tolerance.csv` and `fits.csv` for the
+/// tessellation rows (nothing when there are none).
+pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
+    let tess: Vec<&Row> = rows.iter().filter(|r| r.label.suite != "render").collect();
+    if tess.is_empty() {
+        return Ok(());
+    }
+    let opt = |v: Option<f64>| v.map(ms).unwrap_or_default();
+    let est = |r: &Row| -> [String; 5] {
+        let e = r.tessellate.as_ref();
+        [
+            opt(e.map(|e| e.median)),
+            opt(e.map(|e| e.median_ci_low)),
+            opt(e.map(|e| e.median_ci_high)),
+            opt(e.map(|e| e.p95)),
+            e.map(|e| e.n.to_string()).unwrap_or_default(),
+        ]
+    };
+    let mut w = csv::Writer::from_path(run_dir.join("tessellation.csv"))?;
+    w.write_record([
+        "job",
+        "plugin",
+        "scene",
+        "knobs",
+        "status",
+        "parse_ms",
+        "lower_ms",
+        "create_ms",
+        "cold_ms",
+        "median_ms",
+        "ci_low_ms",
+        "ci_high_ms",
+        "p95_ms",
+        "samples",
+        "vertices",
+        "triangles",
+        "fill_triangles",
+        "stroke_triangles",
+        "skipped_strokes",
+    ])?;
+    for r in tess.iter().filter(|r| r.label.suite == "tessellate") {
+        let knobs: Vec<String> = r
+            .label
+            .knobs
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        let mut rec = vec![
+            r.label.job.0.to_string(),
+            r.label.plugin.clone(),
+            r.label.scene.clone(),
+            knobs.join(" "),
+            r.status.clone(),
+            opt(r.parse_ns.map(|v| v as f64)),
+            opt(r.lower_ns.map(|v| v as f64)),
+            opt(r.create_ns.map(|v| v as f64)),
+            opt(r.cold_ns.map(|v| v as f64)),
+        ];
+        rec.extend(est(r));
+        rec.extend([
+            r.vertices.map(|v| v.to_string()).unwrap_or_default(),
+            r.triangles.map(|v| v.to_string()).unwrap_or_default(),
+            counter(r, "fill_triangles"),
+            counter(r, "stroke_triangles"),
+            counter(r, "skipped_strokes"),
+        ]);
+        w.write_record(rec)?;
+    }
+    w.flush()?;
+    let mut w = csv::Writer::from_path(run_dir.join("scaling.csv"))?;
+    w.write_record([
+        "job",
+        "plugin",
+        "primitive",
+        "primitives",
+        "status",
+        "parse_ms",
+        "lower_ms",
+        "median_ms",
+        "ci_low_ms",
+        "ci_high_ms",
+        "p95_ms",
+        "samples",
+        "vertices",
+        "triangles",
+    ])?;
+    for r in tess.iter().filter(|r| r.label.suite == "scaling") {
+        let mut rec = vec![
+            r.label.job.0.to_string(),
+            r.label.plugin.clone(),
+            r.label.primitive.clone().unwrap_or_default(),
+            r.label
+                .primitives
+                .map(|n| n.to_string())
+                .unwrap_or_default(),
+            r.status.clone(),
+            opt(r.parse_ns.map(|v| v as f64)),
+            opt(r.lower_ns.map(|v| v as f64)),
+        ];
+        rec.extend(est(r));
+        rec.extend([
+            r.vertices.map(|v| v.to_string()).unwrap_or_default(),
+            r.triangles.map(|v| v.to_string()).unwrap_or_default(),
+        ]);
+        w.write_record(rec)?;
+    }
+    w.flush()?;
+    let mut w = csv::Writer::from_path(run_dir.join("tolerance.csv"))?;
+    w.write_record([
+        "job",
+        "plugin",
+        "primitive",
+        "tolerance",
+        "status",
+        "median_ms",
+        "ci_low_ms",
+        "ci_high_ms",
+        "p95_ms",
+        "samples",
+        "vertices",
+        "triangles",
+        "error",
+    ])?;
+    for r in tess.iter().filter(|r| r.label.suite == "tolerance") {
+        let mut rec = vec![
+            r.label.job.0.to_string(),
+            r.label.plugin.clone(),
+            r.label.primitive.clone().unwrap_or_default(),
+            r.label.knobs.get("tolerance").cloned().unwrap_or_default(),
+            r.status.clone(),
+        ];
+        rec.extend(est(r));
+        rec.extend([
+            r.vertices.map(|v| v.to_string()).unwrap_or_default(),
+            r.triangles.map(|v| v.to_string()).unwrap_or_default(),
+            r.error.map(|e| format!("{e:.7}")).unwrap_or_default(),
+        ]);
+        w.write_record(rec)?;
+    }
+    w.flush()?;
+    let mut w = csv::Writer::from_path(run_dir.join("fits.csv"))?;
+    w.write_record([
+        "plugin",
+        "primitive",
+        "series",
+        "x",
+        "points",
+        "slope_us",
+        "slope_ci_us",
+        "intercept_ms",
+        "intercept_ci_ms",
+        "r2",
+    ])?;
+    for f in scaling_fits(&scaling_points(rows)) {
+        w.write_record([
+            f.plugin,
+            f.primitive,
+            f.series,
+            f.x,
+            f.fit.n.to_string(),
+            format!("{:.6}", f.fit.slope * 1e3),
+            format!("{:.6}", f.fit.slope_ci * 1e3),
+            format!("{:.6}", f.fit.intercept),
+            format!("{:.6}", f.fit.intercept_ci),
+            format!("{:.6}", f.fit.r2),
+        ])?;
+    }
+    w.flush()
+}
+
+/// A scene's line of `profile.csv`.
+pub struct ProfileLine<'a> {
+    /// Scene name.
+    pub scene: &'a str,
+    /// Its profile, if it loaded.
+    pub profile: Option<Profile>,
+    /// Its features.
+    pub features: Vec<String>,
+}
+
+/// Writes `profile.csv`: paths, verbs by type, points and features of every scene.
+pub fn write_profile_csv(path: &Path, lines: &[ProfileLine<'_>]) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record([
+        "scene", "paths", "draws", "M", "L", "Q", "C", "Z", "points", "features",
+    ])?;
+    for l in lines {
+        let p = l.profile.as_ref();
+        let f = |g: fn(&Profile) -> usize| p.map(|p| g(p).to_string()).unwrap_or_default();
+        w.write_record([
+            l.scene.to_string(),
+            f(|p| p.paths),
+            f(|p| p.draws),
+            f(|p| p.move_to),
+            f(|p| p.line_to),
+            f(|p| p.quad_to),
+            f(|p| p.cubic_to),
+            f(|p| p.close),
+            f(|p| p.points),
+            l.features.join(" "),
         ])?;
     }
     w.flush()
@@ -297,6 +544,8 @@ impl Reporter for FileReporter {
             }
             Event::RunFinished { rows, .. } => {
                 let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
+                self.note(r);
+                let r = write_tessellation_csvs(&self.run_dir, rows);
                 self.note(r);
             }
             _ => {}
@@ -381,6 +630,134 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
     t
 }
 
+fn table(header: &[&str]) -> comfy_table::Table {
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header(header.iter().copied());
+    t
+}
+
+fn short(status: &str) -> String {
+    if status.chars().count() > 60 {
+        status.chars().take(57).collect::<String>() + "..."
+    } else {
+        status.to_string()
+    }
+}
+
+/// The tessellation table: one line per (tessellator, scene) of the `tessellate` suite.
+pub fn tessellation_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = table(&[
+        "tessellator",
+        "scene",
+        "status",
+        "triangles",
+        "vertices",
+        "cold ms",
+        "ms (95% CI)",
+        "skipped strokes",
+    ]);
+    for r in rows.iter().filter(|r| r.label.suite == "tessellate") {
+        let e = r.tessellate.as_ref();
+        t.add_row([
+            r.label.plugin.clone(),
+            r.label.scene.clone(),
+            short(&r.status),
+            r.triangles
+                .map(|v| v.to_string())
+                .unwrap_or_else(|| "-".into()),
+            r.vertices
+                .map(|v| v.to_string())
+                .unwrap_or_else(|| "-".into()),
+            r.cold_ns
+                .map(|v| ms(v as f64))
+                .unwrap_or_else(|| "-".into()),
+            e.map(|e| {
+                format!(
+                    "{} ({}..{})",
+                    ms(e.median),
+                    ms(e.median_ci_low),
+                    ms(e.median_ci_high)
+                )
+            })
+            .unwrap_or_else(|| "-".into()),
+            counter(r, "skipped_strokes"),
+        ]);
+    }
+    t
+}
+
+/// The fits of the scaling suite (time against primitive count), beside the thesis' figures.
+pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = table(&[
+        "tessellator",
+        "primitive",
+        "series",
+        "slope us/prim (95% CI)",
+        "intercept ms (95% CI)",
+        "r2",
+        "thesis (lyon)",
+    ]);
+    for f in scaling_fits(&scaling_points(rows))
+        .iter()
+        .filter(|f| f.x == "primitives" && f.series != "all")
+    {
+        let thesis = THESIS_FITS
+            .iter()
+            .find(|(p, ..)| *p == f.primitive)
+            .map(|(_, s, i, r2)| format!("{:.3} us, {i:+.4} ms, r2 {r2}", s * 1e3))
+            .unwrap_or_else(|| "-".into());
+        t.add_row([
+            f.plugin.clone(),
+            f.primitive.clone(),
+            f.series.clone(),
+            format!("{:.4} ± {:.4}", f.fit.slope * 1e3, f.fit.slope_ci * 1e3),
+            format!("{:+.4} ± {:.4}", f.fit.intercept, f.fit.intercept_ci),
+            format!("{:.4}", f.fit.r2),
+            thesis,
+        ]);
+    }
+    t
+}
+
+/// The tolerance sweep: triangles, time and measured error per tolerance.
+pub fn tolerance_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = table(&[
+        "tessellator",
+        "primitive",
+        "tolerance",
+        "triangles",
+        "ms (95% CI)",
+        "max error",
+        "status",
+    ]);
+    for r in rows.iter().filter(|r| r.label.suite == "tolerance") {
+        let e = r.tessellate.as_ref();
+        t.add_row([
+            r.label.plugin.clone(),
+            r.label.primitive.clone().unwrap_or_default(),
+            r.label.knobs.get("tolerance").cloned().unwrap_or_default(),
+            r.triangles
+                .map(|v| v.to_string())
+                .unwrap_or_else(|| "-".into()),
+            e.map(|e| {
+                format!(
+                    "{} ({}..{})",
+                    ms(e.median),
+                    ms(e.median_ci_low),
+                    ms(e.median_ci_high)
+                )
+            })
+            .unwrap_or_else(|| "-".into()),
+            r.error
+                .map(|v| format!("{v:.5}"))
+                .unwrap_or_else(|| "-".into()),
+            short(&r.status),
+        ]);
+    }
+    t
+}
+
 /// Status counts per plugin: `resvg: 7 ok, 1 error`.
 pub fn status_counts(rows: &[Row]) -> Vec<String> {
     let mut by_plugin: BTreeMap<&str, BTreeMap<&str, usize>> = BTreeMap::new();
@@ -415,7 +792,28 @@ impl Reporter for TerminalReporter {
             }
             Event::RunFinished { rows, interrupted } => {
                 self.bar.finish_and_clear();
-                println!("{}", summary_table(rows));
+                let render: Vec<Row> = rows
+                    .iter()
+                    .filter(|r| r.label.suite == "render")
+                    .cloned()
+                    .collect();
+                if !render.is_empty() {
+                    println!("{}", summary_table(&render));
+                }
+                if rows.iter().any(|r| r.label.suite == "tessellate") {
+                    println!(
+                        "tessellation (parse and lowering are timed apart, see tessellation.csv)"
+                    );
+                    println!("{}", tessellation_table(rows));
+                }
+                if rows.iter().any(|r| r.label.suite == "scaling") {
+                    println!("scaling: tessellation time against primitive count (lines fitted to the median times)");
+                    println!("{}", fits_table(rows));
+                }
+                if rows.iter().any(|r| r.label.suite == "tolerance") {
+                    println!("tolerance sweep: what accuracy costs (error = largest distance between a fill's mesh outline and its true outline, path units)");
+                    println!("{}", tolerance_table(rows));
+                }
                 for line in status_counts(rows) {
                     println!("{line}");
                 }

@@ -18,8 +18,8 @@ use vgpu_plugin_api::InitOptions;
 use crate::event::{Event, Reporter};
 use crate::load::LoadedPlugin;
 use crate::measure::{Row, Status};
-use crate::plan::{Job, SceneEntry};
-use crate::protocol::{RenderJob, Reply, Request, SampleCounts, Stage};
+use crate::plan::{Job, JobKind, SceneEntry};
+use crate::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
 
 /// Options of a run's execution.
 #[derive(Clone, Debug)]
@@ -34,6 +34,12 @@ pub struct RunOptions {
     pub run_dir: PathBuf,
     /// Whether the last frame of each job is written to `images/`.
     pub save_images: bool,
+    /// Timed calls per tessellation job.
+    pub tess_samples: usize,
+    /// Discarded calls before them.
+    pub tess_warmup: usize,
+    /// Time after which a tessellation job stops taking samples (it takes at least 3).
+    pub tess_budget_ms: u64,
     /// Resident memory a worker may use before it is killed (`out of memory`).
     pub memory_limit: Option<u64>,
     /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
@@ -249,10 +255,10 @@ impl<'a> Runner<'a> {
             .loaded
             .as_ref()
             .map_err(|e| e.to_string())?;
-        let path = self.scene_dir.path().join(format!("{index}.json"));
+        let path = self.scene_dir.path().join(format!("{index}.bin"));
         let write = || -> std::io::Result<()> {
             let mut w = BufWriter::new(File::create(&path)?);
-            serde_json::to_writer(&mut w, &loaded.scene)?;
+            bincode::serialize_into(&mut w, &loaded.scene).map_err(std::io::Error::other)?;
             w.flush()
         };
         write().map_err(|e| format!("cannot write scene for worker: {e}"))?;
@@ -319,24 +325,37 @@ impl<'a> Runner<'a> {
         Ok(self.workers.get_mut(&plugin).expect("just inserted"))
     }
 
-    fn execute(&mut self, job: &Job) -> Result<crate::protocol::RenderSamples, Lost> {
+    fn execute(&mut self, job: &Job) -> Result<Samples, Lost> {
         let scene_file = self
             .scene_file(job.scene)
             .map_err(|m| Lost::Failed(Status::Error(m), Stage::Load))?;
-        let image_out = self.options.save_images.then(|| self.image_path(job));
-        if let Some(parent) = image_out.as_ref().and_then(|p| p.parent()) {
-            let _ = std::fs::create_dir_all(parent);
-        }
-        let request = Request::Render(RenderJob {
-            job: job.label.job,
-            scene_file,
-            width: job.label.width,
-            height: job.label.height,
-            knobs: job.knobs.clone(),
-            samples: self.options.samples,
-            init: self.options.init.clone(),
-            image_out,
-        });
+        let request = match job.kind {
+            JobKind::Render => {
+                let image_out = self.options.save_images.then(|| self.image_path(job));
+                if let Some(parent) = image_out.as_ref().and_then(|p| p.parent()) {
+                    let _ = std::fs::create_dir_all(parent);
+                }
+                Request::Render(RenderJob {
+                    job: job.label.job,
+                    scene_file,
+                    width: job.label.width,
+                    height: job.label.height,
+                    knobs: job.knobs.clone(),
+                    samples: self.options.samples,
+                    init: self.options.init.clone(),
+                    image_out,
+                })
+            }
+            JobKind::Tessellate { measure_error } => Request::Tessellate(TessJob {
+                job: job.label.job,
+                scene_file,
+                knobs: job.knobs.clone(),
+                warmup: self.options.tess_warmup,
+                samples: self.options.tess_samples.max(1),
+                budget_ms: self.options.tess_budget_ms,
+                return_meshes: measure_error,
+            }),
+        };
         let timeout = self.options.timeout;
         let started = Instant::now();
         let log = self.stderr_log(job.plugin);
@@ -448,7 +467,7 @@ impl<'a> Runner<'a> {
             let mut row = match &job.settled {
                 Some(status) => Row::failed(job.label.clone(), status, None),
                 None => match self.execute(job) {
-                    Ok(mut samples) => {
+                    Ok(Samples::Render(mut samples)) => {
                         let image = samples.image.take().map(|p| {
                             p.strip_prefix(&run_dir)
                                 .unwrap_or(&p)
@@ -456,6 +475,19 @@ impl<'a> Runner<'a> {
                                 .into_owned()
                         });
                         Row::measured(job.label.clone(), samples, image)
+                    }
+                    Ok(Samples::Tessellate(samples)) => {
+                        let scene = match job.kind {
+                            JobKind::Tessellate {
+                                measure_error: true,
+                            } => self.scenes[job.scene]
+                                .loaded
+                                .as_ref()
+                                .ok()
+                                .map(|l| &l.scene),
+                            _ => None,
+                        };
+                        Row::tessellated(job.label.clone(), samples, scene)
                     }
                     Err(Lost::Failed(status, stage)) => {
                         Row::failed(job.label.clone(), &status, Some(stage))

@@ -681,17 +681,52 @@ pub fn output_size(scene: &api::Scene, max_side: u32) -> (u32, u32) {
     (px(w), px(h))
 }
 
-/// Per-scene profile numbers (for reports).
-pub fn count_verbs(scene: &api::Scene) -> [usize; 5] {
-    let mut counts = [0usize; 5];
-    for p in scene.paths.iter() {
-        for v in p.verbs.iter() {
-            if let Some(slot) = counts.get_mut(v.0 as usize) {
-                *slot += 1;
+/// What a scene is made of (the thesis' path-command profile).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Profile {
+    /// Paths (fills, strokes and clip shapes share them).
+    pub paths: usize,
+    /// Fill and stroke commands.
+    pub draws: usize,
+    /// Move-to verbs.
+    pub move_to: usize,
+    /// Line-to verbs.
+    pub line_to: usize,
+    /// Quadratic-curve verbs.
+    pub quad_to: usize,
+    /// Cubic-curve verbs.
+    pub cubic_to: usize,
+    /// Close verbs.
+    pub close: usize,
+    /// Points.
+    pub points: usize,
+}
+
+/// Counts a scene's paths, verbs by type and points.
+pub fn profile(scene: &api::Scene) -> Profile {
+    let mut p = Profile {
+        paths: scene.paths.len(),
+        draws: scene
+            .commands
+            .iter()
+            .filter(|c| matches!(c, api::Command::Fill(_) | api::Command::Stroke(_)))
+            .count(),
+        ..Profile::default()
+    };
+    for path in scene.paths.iter() {
+        p.points += path.points.len();
+        for v in path.verbs.iter() {
+            match *v {
+                api::Verb::MOVE_TO => p.move_to += 1,
+                api::Verb::LINE_TO => p.line_to += 1,
+                api::Verb::QUAD_TO => p.quad_to += 1,
+                api::Verb::CUBIC_TO => p.cubic_to += 1,
+                api::Verb::CLOSE => p.close += 1,
+                _ => {}
             }
         }
     }
-    counts
+    p
 }
 
 #[cfg(test)]

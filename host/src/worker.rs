@@ -12,7 +12,10 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, Pixels, PluginError, PluginModuleRef, RendererBox, Scene};
 
 use crate::load;
-use crate::protocol::{Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Stage};
+use crate::protocol::{
+    Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
+    TessSamples,
+};
 
 /// Takes the process's stdout for the protocol and points fd 1 at stderr, so a plugin that
 /// prints cannot corrupt the channel.
@@ -76,7 +79,22 @@ pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
                 let result = render_job(module, &job, &mut |stage| {
                     channel.send(&Reply::StageStarted { job: id, stage })
                 });
-                channel.send(&Reply::Finished { job: id, result });
+                channel.send(&Reply::Finished {
+                    job: id,
+                    result: result.map(Samples::Render),
+                });
+            }
+            Request::Tessellate(job) => {
+                let id = job.job;
+                channel.send(&Reply::StageStarted {
+                    job: id,
+                    stage: Stage::Tessellate,
+                });
+                let result = tessellate_job(module, &job);
+                channel.send(&Reply::Finished {
+                    job: id,
+                    result: result.map(Samples::Tessellate),
+                });
             }
         }
     }
@@ -222,10 +240,103 @@ pub fn render_job(
     })
 }
 
+/// Measures one tessellation job: the first call, then `samples` timed calls.
+pub fn tessellate_job(module: PluginModuleRef, job: &TessJob) -> Result<TessSamples, Failure> {
+    let scene = read_scene(&job.scene_file).map_err(|m| Failure {
+        stage: Stage::Load,
+        kind: FailureKind::Error,
+        message: m,
+    })?;
+    let t = Instant::now();
+    let mut tess = load::new_tessellator(module)
+        .map_err(|e| Failure {
+            stage: Stage::Init,
+            kind: FailureKind::Error,
+            message: e.to_string(),
+        })?
+        .ok_or_else(|| invalid(Stage::Init, "plugin has no tessellator".into()))?;
+    let create_ns = nanos(t);
+    let knobs = RSlice::from_slice(&job.knobs);
+    let started = Instant::now();
+    let budget = std::time::Duration::from_millis(job.budget_ms);
+    let t = Instant::now();
+    let mut last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
+    let cold_ns = nanos(t);
+    for _ in 0..job.warmup {
+        if started.elapsed() > budget / 4 {
+            break;
+        }
+        last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
+    }
+    let mut times_ns = Vec::with_capacity(job.samples);
+    for i in 0..job.samples {
+        if i >= 3 && started.elapsed() > budget {
+            break;
+        }
+        let t = Instant::now();
+        let out = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
+        times_ns.push(nanos(t));
+        last = out;
+    }
+    let mut vertices = 0;
+    let mut triangles = 0;
+    for m in last.meshes.iter() {
+        if m.indices.len() % 3 != 0 {
+            return Err(invalid(
+                Stage::Tessellate,
+                format!(
+                    "mesh of command {} has {} indices, not a multiple of 3",
+                    m.command,
+                    m.indices.len()
+                ),
+            ));
+        }
+        if let Some(bad) = m.indices.iter().find(|&&i| i as usize >= m.vertices.len()) {
+            return Err(invalid(
+                Stage::Tessellate,
+                format!(
+                    "mesh of command {} has index {bad} past its {} vertices",
+                    m.command,
+                    m.vertices.len()
+                ),
+            ));
+        }
+        if m.vertices
+            .iter()
+            .any(|v| !v.x.is_finite() || !v.y.is_finite())
+        {
+            return Err(invalid(
+                Stage::Tessellate,
+                format!("mesh of command {} has a non-finite vertex", m.command),
+            ));
+        }
+        vertices += m.vertices.len();
+        triangles += m.indices.len() / 3;
+    }
+    let counters: Vec<_> = last.counters.iter().cloned().collect();
+    for c in &counters {
+        if !c.value.is_finite() || c.value < 0.0 {
+            return Err(invalid(
+                Stage::Tessellate,
+                format!("counter `{}` is {}", c.name, c.value),
+            ));
+        }
+    }
+    Ok(TessSamples {
+        create_ns,
+        cold_ns,
+        times_ns,
+        counters,
+        vertices,
+        triangles,
+        meshes: job.return_meshes.then(|| last.meshes.into_iter().collect()),
+    })
+}
+
 fn read_scene(path: &Path) -> Result<Scene, String> {
     let file =
         File::open(path).map_err(|e| format!("cannot open scene {}: {e}", path.display()))?;
-    serde_json::from_reader(BufReader::new(file))
+    bincode::deserialize_from(BufReader::new(file))
         .map_err(|e| format!("cannot read scene {}: {e}", path.display()))
 }
 

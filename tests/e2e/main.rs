@@ -6,3 +6,4 @@ mod faults;
 mod list;
 mod overhead;
 mod run;
+mod tessellation;

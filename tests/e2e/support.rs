@@ -31,6 +31,8 @@ pub fn ensure_plugins() {
             "libvgpu_resvg.so",
             "libvgpu_fixture_null.so",
             "libvgpu_fixture_faulty.so",
+            "libvgpu_lyon.so",
+            "libvgpu_libtess2.so",
         ];
         if needed.iter().all(|n| target_dir().join(n).is_file()) {
             return;

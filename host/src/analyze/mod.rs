@@ -1,4 +1,8 @@
-//! Analysis: statistics over samples and pixel conversions. Pure: no I/O.
+//! Analysis: statistics over samples, line fits, geometry checks and pixel conversions.
+//! Pure: no I/O.
+
+pub mod fit;
+pub mod geometry;
 
 use serde::{Deserialize, Serialize};
 

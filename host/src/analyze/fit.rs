@@ -1,0 +1,212 @@
+//! Least-squares lines with confidence intervals: how cost grows with the work.
+
+use serde::{Deserialize, Serialize};
+
+/// A fitted line `y = slope * x + intercept`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LineFit {
+    /// Points used.
+    pub n: usize,
+    /// Slope.
+    pub slope: f64,
+    /// Half-width of the slope's 95% confidence interval.
+    pub slope_ci: f64,
+    /// Intercept.
+    pub intercept: f64,
+    /// Half-width of the intercept's 95% confidence interval.
+    pub intercept_ci: f64,
+    /// Coefficient of determination.
+    pub r2: f64,
+}
+
+/// Two-sided 97.5% quantile of Student's t with `dof` degrees of freedom.
+pub fn t975(dof: usize) -> f64 {
+    const TABLE: [f64; 30] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160,
+        2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056,
+        2.052, 2.048, 2.045, 2.042,
+    ];
+    match dof {
+        0 => f64::INFINITY,
+        1..=30 => TABLE[dof - 1],
+        _ => {
+            // Cornish-Fisher expansion around the normal quantile.
+            let z: f64 = 1.959_963_984_540_054;
+            let v = dof as f64;
+            z + (z.powi(3) + z) / (4.0 * v)
+                + (5.0 * z.powi(5) + 16.0 * z.powi(3) + 3.0 * z) / (96.0 * v * v)
+        }
+    }
+}
+
+/// Fits a line through `(x, y)` points; `None` with fewer than 3 points or no spread in x.
+pub fn fit_line(points: &[(f64, f64)]) -> Option<LineFit> {
+    let n = points.len();
+    if n < 3 {
+        return None;
+    }
+    let nf = n as f64;
+    let mx = points.iter().map(|p| p.0).sum::<f64>() / nf;
+    let my = points.iter().map(|p| p.1).sum::<f64>() / nf;
+    let sxx: f64 = points.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    let syy: f64 = points.iter().map(|p| (p.1 - my).powi(2)).sum();
+    if sxx.is_nan() || sxx <= 0.0 {
+        return None;
+    }
+    let slope = sxy / sxx;
+    let intercept = my - slope * mx;
+    let sse: f64 = points
+        .iter()
+        .map(|p| (p.1 - (slope * p.0 + intercept)).powi(2))
+        .sum();
+    let s2 = sse / (nf - 2.0);
+    let t = t975(n - 2);
+    let r2 = if syy > 0.0 { 1.0 - sse / syy } else { 1.0 };
+    Some(LineFit {
+        n,
+        slope,
+        slope_ci: t * (s2 / sxx).sqrt(),
+        intercept,
+        intercept_ci: t * (s2 * (1.0 / nf + mx * mx / sxx)).sqrt(),
+        r2,
+    })
+}
+
+/// One scaling measurement: a plugin tessellating `n` primitives of a kind.
+#[derive(Clone, Debug)]
+pub struct ScalingPoint {
+    /// Tessellator.
+    pub plugin: String,
+    /// Primitive kind.
+    pub primitive: String,
+    /// Primitive count.
+    pub n: usize,
+    /// Output triangles.
+    pub triangles: usize,
+    /// Median time in milliseconds.
+    pub median_ms: f64,
+}
+
+/// A fitted line of one (plugin, primitive, series).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct ScalingFit {
+    /// Tessellator.
+    pub plugin: String,
+    /// Primitive kind.
+    pub primitive: String,
+    /// `low` (1..=1000 primitives), `high` (1000..) or `all`.
+    pub series: String,
+    /// `primitives` (ms against count) or `triangles` (ms against output triangles).
+    pub x: String,
+    /// The line (slope in ms per unit of x, intercept in ms).
+    pub fit: LineFit,
+}
+
+/// Fits time against primitive count per (plugin, primitive) for the low series (n <= 1000),
+/// the high series (n >= 1000) and all points, and time against output triangles over all.
+pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
+    let mut keys: Vec<(String, String)> = points
+        .iter()
+        .map(|p| (p.plugin.clone(), p.primitive.clone()))
+        .collect();
+    keys.sort();
+    keys.dedup();
+    let mut out = Vec::new();
+    for (plugin, primitive) in keys {
+        let of: Vec<&ScalingPoint> = points
+            .iter()
+            .filter(|p| p.plugin == plugin && p.primitive == primitive)
+            .collect();
+        // Series by count range: low 1..=1000, high 1000.., all.
+        let series = [
+            ("low", 0, 1000),
+            ("high", 1000, usize::MAX),
+            ("all", 0, usize::MAX),
+        ];
+        for (name, lo, hi) in series {
+            let pts: Vec<(f64, f64)> = of
+                .iter()
+                .filter(|p| (lo..=hi).contains(&p.n))
+                .map(|p| (p.n as f64, p.median_ms))
+                .collect();
+            if let Some(fit) = fit_line(&pts) {
+                out.push(ScalingFit {
+                    plugin: plugin.clone(),
+                    primitive: primitive.clone(),
+                    series: name.to_string(),
+                    x: "primitives".into(),
+                    fit,
+                });
+            }
+        }
+        let pts: Vec<(f64, f64)> = of
+            .iter()
+            .map(|p| (p.triangles as f64, p.median_ms))
+            .collect();
+        if let Some(fit) = fit_line(&pts) {
+            out.push(ScalingFit {
+                plugin,
+                primitive,
+                series: "all".into(),
+                x: "triangles".into(),
+                fit,
+            });
+        }
+    }
+    out
+}
+
+/// The thesis' fits (lyon, tolerance 0.1): primitive, slope ms per primitive, intercept ms, r².
+pub const THESIS_FITS: [(&str, f64, f64, f64); 3] = [
+    ("triangle", 0.00044, -0.1022, 0.993),
+    ("quad", 0.00035, 1.0694, 0.997),
+    ("cubic", 0.00039, 3.9174, 0.937),
+];
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyze::SplitMix64;
+
+    #[test]
+    fn recovers_exact_line() {
+        let pts: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, 3.0 * i as f64 - 2.0)).collect();
+        let f = fit_line(&pts).unwrap();
+        assert!((f.slope - 3.0).abs() < 1e-12 && (f.intercept + 2.0).abs() < 1e-12);
+        assert!(f.slope_ci < 1e-9 && (f.r2 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn recovers_noisy_line_within_its_interval() {
+        // Synthetic linear data with noise: the true slope and intercept fall inside the CIs
+        // in (nearly) every trial.
+        let mut rng = SplitMix64::new(42);
+        let mut covered = 0;
+        for _ in 0..200 {
+            let pts: Vec<(f64, f64)> = (1..=40)
+                .map(|i| {
+                    let x = i as f64 * 250.0;
+                    let noise = ((rng.next_u64() % 2001) as f64 - 1000.0) / 1000.0 * 0.5;
+                    (x, 0.00044 * x - 0.1022 + noise)
+                })
+                .collect();
+            let f = fit_line(&pts).unwrap();
+            if (f.slope - 0.00044).abs() <= f.slope_ci
+                && (f.intercept + 0.1022).abs() <= f.intercept_ci
+            {
+                covered += 1;
+            }
+        }
+        assert!(covered >= 170, "coverage {covered}/200");
+    }
+
+    #[test]
+    fn t_quantiles() {
+        assert_eq!(t975(1), 12.706);
+        assert!((t975(31) - 2.040).abs() < 0.002);
+        assert!((t975(1000) - 1.962).abs() < 0.001);
+        assert!(fit_line(&[(1.0, 1.0), (2.0, 2.0)]).is_none());
+        assert!(fit_line(&[(1.0, 1.0), (1.0, 2.0), (1.0, 3.0)]).is_none());
+    }
+}

@@ -1,0 +1,311 @@
+//! Geometry checks on tessellations, in f64: how far a mesh's outline is from the true path,
+//! and areas.
+
+use std::collections::HashMap;
+
+use vgpu_plugin_api as api;
+
+/// A point in f64.
+pub type P = [f64; 2];
+
+fn lerp(a: P, b: P, t: f64) -> P {
+    [a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t]
+}
+
+fn dist(a: P, b: P) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Distance from `p` to the segment `a..b`.
+pub fn point_segment_distance(p: P, a: P, b: P) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    if len2 == 0.0 {
+        return dist(p, a);
+    }
+    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
+    dist(p, [a[0] + t * dx, a[1] + t * dy])
+}
+
+/// The true outline of a path: each subpath as a polyline whose chords are within `chord` of
+/// the curves (uniform steps, sized from a bound on the second derivative), closed subpaths
+/// ending at their start.
+pub fn sample_outline(path: &api::Path, chord: f64) -> Vec<Vec<P>> {
+    let pts: Vec<P> = path
+        .points
+        .iter()
+        .map(|p| [p.x as f64, p.y as f64])
+        .collect();
+    let mut polys = Vec::new();
+    let mut cur: Vec<P> = Vec::new();
+    let mut start = [0.0, 0.0];
+    let mut i = 0;
+    // Uniform subdivision of a curve with |B''| <= m has chord error <= m dt^2 / 8.
+    let steps =
+        |m: f64| -> usize { ((m / (8.0 * chord)).sqrt().ceil() as usize).clamp(1, 1 << 16) };
+    for v in path.verbs.iter() {
+        match *v {
+            api::Verb::MOVE_TO => {
+                if cur.len() > 1 {
+                    polys.push(std::mem::take(&mut cur));
+                }
+                start = pts[i];
+                cur = vec![start];
+                i += 1;
+            }
+            api::Verb::LINE_TO => {
+                cur.push(pts[i]);
+                i += 1;
+            }
+            api::Verb::QUAD_TO => {
+                let (p0, p1, p2) = (*cur.last().unwrap_or(&start), pts[i], pts[i + 1]);
+                let m = 2.0
+                    * dist(
+                        [p0[0] - 2.0 * p1[0] + p2[0], p0[1] - 2.0 * p1[1] + p2[1]],
+                        [0.0, 0.0],
+                    );
+                let n = steps(m);
+                for k in 1..=n {
+                    let t = k as f64 / n as f64;
+                    cur.push(lerp(lerp(p0, p1, t), lerp(p1, p2, t), t));
+                }
+                i += 2;
+            }
+            api::Verb::CUBIC_TO => {
+                let (p0, p1, p2, p3) = (
+                    *cur.last().unwrap_or(&start),
+                    pts[i],
+                    pts[i + 1],
+                    pts[i + 2],
+                );
+                let d = |a: P, b: P, c: P| {
+                    dist(
+                        [a[0] - 2.0 * b[0] + c[0], a[1] - 2.0 * b[1] + c[1]],
+                        [0.0, 0.0],
+                    )
+                };
+                let m = 6.0 * d(p0, p1, p2).max(d(p1, p2, p3));
+                let n = steps(m);
+                for k in 1..=n {
+                    let t = k as f64 / n as f64;
+                    let a = lerp(lerp(p0, p1, t), lerp(p1, p2, t), t);
+                    let b = lerp(lerp(p1, p2, t), lerp(p2, p3, t), t);
+                    cur.push(lerp(a, b, t));
+                }
+                i += 3;
+            }
+            api::Verb::CLOSE => {
+                cur.push(start);
+                polys.push(std::mem::take(&mut cur));
+                cur = vec![start];
+            }
+            _ => {}
+        }
+    }
+    if cur.len() > 1 {
+        polys.push(cur);
+    }
+    polys
+}
+
+/// Edges of a triangle mesh used by exactly one triangle: the outline of a fill. Vertices are
+/// matched by position, so duplicated vertices do not create false outline edges.
+pub fn boundary_edges(mesh: &api::Mesh) -> Vec<(P, P)> {
+    let key = |p: &api::Point| (p.x.to_bits(), p.y.to_bits());
+    type Key = (u32, u32);
+    let mut count: HashMap<(Key, Key), (usize, P, P)> = HashMap::new();
+    for tri in mesh.indices.chunks_exact(3) {
+        for (a, b) in [(tri[0], tri[1]), (tri[1], tri[2]), (tri[2], tri[0])] {
+            let (Some(pa), Some(pb)) =
+                (mesh.vertices.get(a as usize), mesh.vertices.get(b as usize))
+            else {
+                continue;
+            };
+            let (ka, kb) = (key(pa), key(pb));
+            if ka == kb {
+                continue;
+            }
+            let k = if ka < kb { (ka, kb) } else { (kb, ka) };
+            let e = count.entry(k).or_insert((
+                0,
+                [pa.x as f64, pa.y as f64],
+                [pb.x as f64, pb.y as f64],
+            ));
+            e.0 += 1;
+        }
+    }
+    count
+        .into_values()
+        .filter(|(n, _, _)| *n == 1)
+        .map(|(_, a, b)| (a, b))
+        .collect()
+}
+
+/// Segments bucketed in a uniform grid, for nearest-segment queries.
+struct Grid {
+    cell: f64,
+    cells: HashMap<(i64, i64), Vec<usize>>,
+    segs: Vec<(P, P)>,
+}
+
+impl Grid {
+    fn new(segs: Vec<(P, P)>, cell: f64) -> Grid {
+        let mut cells: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
+        for (i, (a, b)) in segs.iter().enumerate() {
+            let (x0, x1) = (a[0].min(b[0]), a[0].max(b[0]));
+            let (y0, y1) = (a[1].min(b[1]), a[1].max(b[1]));
+            for cx in (x0 / cell).floor() as i64..=(x1 / cell).floor() as i64 {
+                for cy in (y0 / cell).floor() as i64..=(y1 / cell).floor() as i64 {
+                    cells.entry((cx, cy)).or_default().push(i);
+                }
+            }
+        }
+        Grid { cell, cells, segs }
+    }
+
+    /// Distance from `p` to the nearest segment.
+    fn nearest(&self, p: P) -> f64 {
+        let (cx, cy) = (
+            (p[0] / self.cell).floor() as i64,
+            (p[1] / self.cell).floor() as i64,
+        );
+        let mut best = f64::INFINITY;
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                if let Some(list) = self.cells.get(&(cx + dx, cy + dy)) {
+                    for &i in list {
+                        let (a, b) = self.segs[i];
+                        best = best.min(point_segment_distance(p, a, b));
+                    }
+                }
+            }
+        }
+        if best <= self.cell {
+            return best;
+        }
+        // Nothing within one cell: look everywhere (rare: a large error).
+        self.segs
+            .iter()
+            .map(|(a, b)| point_segment_distance(p, *a, *b))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
+/// Symmetric Hausdorff distance between a true outline (polylines) and a mesh outline
+/// (segments), sampling each segment at `per_segment` points; `None` if either is empty.
+pub fn outline_distance(truth: &[Vec<P>], edges: &[(P, P)], per_segment: usize) -> Option<f64> {
+    let truth_segs: Vec<(P, P)> = truth
+        .iter()
+        .flat_map(|l| l.windows(2).map(|w| (w[0], w[1])))
+        .collect();
+    if truth_segs.is_empty() || edges.is_empty() {
+        return None;
+    }
+    let mean_len = |s: &[(P, P)]| s.iter().map(|(a, b)| dist(*a, *b)).sum::<f64>() / s.len() as f64;
+    let cell = (mean_len(edges).max(mean_len(&truth_segs)) * 2.0).max(1e-6);
+    let edge_grid = Grid::new(edges.to_vec(), cell);
+    let truth_grid = Grid::new(truth_segs.clone(), cell);
+    let sample = |segs: &[(P, P)], grid: &Grid| -> f64 {
+        let mut worst: f64 = 0.0;
+        for (a, b) in segs {
+            for k in 0..=per_segment {
+                let p = lerp(*a, *b, k as f64 / per_segment as f64);
+                worst = worst.max(grid.nearest(p));
+            }
+        }
+        worst
+    };
+    Some(sample(&truth_segs, &edge_grid).max(sample(edges, &truth_grid)))
+}
+
+/// Geometric error of a fill tessellation: the distance between the fill's mesh outline and
+/// the path's true outline (sampled with chords within `chord`).
+pub fn fill_error(path: &api::Path, mesh: &api::Mesh, chord: f64) -> Option<f64> {
+    outline_distance(&sample_outline(path, chord), &boundary_edges(mesh), 4)
+}
+
+/// Signed area of a closed polygon (shoelace; counter-clockwise positive in y-up axes).
+pub fn polygon_area(points: &[P]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (points[i], points[(i + 1) % n]);
+            a[0] * b[1] - b[0] * a[1]
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+/// Total unsigned area of a mesh's triangles.
+pub fn mesh_area(mesh: &api::Mesh) -> f64 {
+    mesh.indices
+        .chunks_exact(3)
+        .filter_map(|t| {
+            let p = |i: u32| {
+                mesh.vertices
+                    .get(i as usize)
+                    .map(|v| [v.x as f64, v.y as f64])
+            };
+            Some(polygon_area(&[p(t[0])?, p(t[1])?, p(t[2])?]).abs())
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn square_mesh() -> api::Mesh {
+        let v = |x: f32, y: f32| api::Point { x, y };
+        api::Mesh {
+            command: 0,
+            vertices: vec![v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)].into(),
+            indices: vec![0, 1, 2, 0, 2, 3].into(),
+        }
+    }
+
+    #[test]
+    fn square_outline_and_area() {
+        let m = square_mesh();
+        assert_eq!(boundary_edges(&m).len(), 4, "the diagonal is interior");
+        assert!((mesh_area(&m) - 1.0).abs() < 1e-12);
+        let p = |x: f32, y: f32| api::Point { x, y };
+        let path = api::Path {
+            verbs: vec![
+                api::Verb::MOVE_TO,
+                api::Verb::LINE_TO,
+                api::Verb::LINE_TO,
+                api::Verb::LINE_TO,
+                api::Verb::CLOSE,
+            ]
+            .into(),
+            points: vec![p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)].into(),
+        };
+        assert!(fill_error(&path, &m, 1e-6).unwrap() < 1e-9);
+    }
+
+    #[test]
+    fn outline_distance_sees_a_displaced_edge() {
+        let truth = vec![vec![[0.0, 0.0], [10.0, 0.0]]];
+        let edges = vec![([0.0, 0.5], [10.0, 0.5])];
+        let d = outline_distance(&truth, &edges, 4).unwrap();
+        assert!((d - 0.5).abs() < 1e-12, "{d}");
+    }
+
+    #[test]
+    fn sampled_quadratic_is_within_chord() {
+        let p = |x: f32, y: f32| api::Point { x, y };
+        let path = api::Path {
+            verbs: vec![api::Verb::MOVE_TO, api::Verb::QUAD_TO].into(),
+            points: vec![p(0.0, 0.0), p(50.0, 100.0), p(100.0, 0.0)].into(),
+        };
+        let poly = &sample_outline(&path, 1e-3)[0];
+        // The curve's apex is at (50, 50).
+        let near = poly
+            .iter()
+            .map(|q| dist(*q, [50.0, 50.0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(near < 1e-3);
+        assert!(poly.len() > 100);
+    }
+}

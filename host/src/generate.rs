@@ -1,0 +1,196 @@
+//! The SVG generator (the thesis' svg-generator): scenes of N primitives of one kind, at
+//! random positions and rotations drawn from a seed, all at one fixed scale. Deterministic for
+//! a seed.
+
+use std::f64::consts::TAU;
+use std::fmt::Write;
+
+use crate::analyze::SplitMix64;
+
+/// A kind of primitive.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Primitive {
+    /// A filled triangle (3 line segments).
+    Triangle,
+    /// A filled shape of 3 quadratic curves.
+    Quad,
+    /// A filled shape of 2 cubic curves.
+    Cubic,
+    /// A stroked line segment (no fill).
+    Line,
+    /// A filled hexagon (6 line segments).
+    Polygon,
+    /// A filled shape of 4 cubic curves.
+    Bezigon,
+}
+
+impl Primitive {
+    /// Every kind, in a stable order.
+    pub const ALL: [Primitive; 6] = [
+        Primitive::Triangle,
+        Primitive::Quad,
+        Primitive::Cubic,
+        Primitive::Line,
+        Primitive::Polygon,
+        Primitive::Bezigon,
+    ];
+
+    /// The kind's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Primitive::Triangle => "triangle",
+            Primitive::Quad => "quad",
+            Primitive::Cubic => "cubic",
+            Primitive::Line => "line",
+            Primitive::Polygon => "polygon",
+            Primitive::Bezigon => "bezigon",
+        }
+    }
+}
+
+/// What to generate.
+#[derive(Clone, Copy, Debug)]
+pub struct GenerateOptions {
+    /// Kind of primitive.
+    pub kind: Primitive,
+    /// How many.
+    pub count: usize,
+    /// Seed of positions, rotations and colours.
+    pub seed: u64,
+    /// Canvas side in pixels.
+    pub size: f64,
+    /// Radius of every primitive in pixels.
+    pub scale: f64,
+}
+
+impl GenerateOptions {
+    /// `count` primitives of `kind` on the default 512 px canvas at scale 8.
+    pub fn new(kind: Primitive, count: usize, seed: u64) -> Self {
+        GenerateOptions {
+            kind,
+            count,
+            seed,
+            size: 512.0,
+            scale: 8.0,
+        }
+    }
+}
+
+fn unit(rng: &mut SplitMix64) -> f64 {
+    (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// The SVG text of one generated scene.
+pub fn generate(o: &GenerateOptions) -> String {
+    let mut rng = SplitMix64::new(o.seed ^ (o.kind as u64).wrapping_mul(0x9E37_79B9));
+    let mut s = String::with_capacity(o.count * 96 + 256);
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{0}" viewBox="0 0 {0} {0}">"#,
+        o.size
+    );
+    let _ = writeln!(
+        s,
+        "<!-- vgpu-bench generate: {} {} primitives, seed {}, scale {} -->",
+        o.count,
+        o.kind.name(),
+        o.seed,
+        o.scale
+    );
+    let r = o.scale;
+    for _ in 0..o.count {
+        let cx = r + unit(&mut rng) * (o.size - 2.0 * r);
+        let cy = r + unit(&mut rng) * (o.size - 2.0 * r);
+        let rot = unit(&mut rng) * TAU;
+        let hue = (unit(&mut rng) * 360.0).round();
+        // Points on the circle of radius `k * r` around the centre, at angle `a` after rotation.
+        let at = |a: f64, k: f64| -> (f64, f64) {
+            let t = a + rot;
+            (cx + k * r * t.cos(), cy + k * r * t.sin())
+        };
+        let f = |p: (f64, f64)| format!("{:.3} {:.3}", p.0, p.1);
+        let d = match o.kind {
+            Primitive::Triangle => {
+                let p: Vec<_> = (0..3).map(|i| at(i as f64 * TAU / 3.0, 1.0)).collect();
+                format!("M{}L{}L{}Z", f(p[0]), f(p[1]), f(p[2]))
+            }
+            Primitive::Polygon => {
+                let p: Vec<String> = (0..6).map(|i| f(at(i as f64 * TAU / 6.0, 1.0))).collect();
+                format!("M{}Z", p.join("L"))
+            }
+            Primitive::Quad => {
+                let mut d = format!("M{}", f(at(0.0, 1.0)));
+                for i in 0..3 {
+                    let a = i as f64 * TAU / 3.0;
+                    let _ = write!(
+                        d,
+                        "Q{} {}",
+                        f(at(a + TAU / 6.0, 1.6)),
+                        f(at(a + TAU / 3.0, 1.0))
+                    );
+                }
+                d + "Z"
+            }
+            Primitive::Cubic => {
+                let (p0, p1) = (at(0.0, 1.0), at(TAU / 2.0, 1.0));
+                format!(
+                    "M{}C{} {} {}C{} {} {}Z",
+                    f(p0),
+                    f(at(TAU * 0.15, 1.4)),
+                    f(at(TAU * 0.35, 1.4)),
+                    f(p1),
+                    f(at(TAU * 0.6, 0.5)),
+                    f(at(TAU * 0.9, 0.5)),
+                    f(p0)
+                )
+            }
+            Primitive::Bezigon => {
+                let mut d = format!("M{}", f(at(0.0, 1.0)));
+                for i in 0..4 {
+                    let a = i as f64 * TAU / 4.0;
+                    let k1 = 0.9 + 0.5 * unit(&mut rng);
+                    let k2 = 0.9 + 0.5 * unit(&mut rng);
+                    let _ = write!(
+                        d,
+                        "C{} {} {}",
+                        f(at(a + TAU / 12.0, k1)),
+                        f(at(a + TAU / 6.0, k2)),
+                        f(at(a + TAU / 4.0, 1.0))
+                    );
+                }
+                d + "Z"
+            }
+            Primitive::Line => {
+                let _ = writeln!(
+                    s,
+                    r#"<path d="M{}L{}" fill="none" stroke="hsl({hue},70%,40%)" stroke-width="{:.3}"/>"#,
+                    f(at(0.0, 1.0)),
+                    f(at(TAU / 2.0, 1.0)),
+                    r / 4.0
+                );
+                continue;
+            }
+        };
+        let _ = writeln!(s, r#"<path d="{d}" fill="hsl({hue},70%,50%)"/>"#);
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn deterministic_for_a_seed_and_counts_primitives() {
+        for kind in Primitive::ALL {
+            let a = generate(&GenerateOptions::new(kind, 37, 7));
+            assert_eq!(a, generate(&GenerateOptions::new(kind, 37, 7)), "{kind:?}");
+            assert_ne!(a, generate(&GenerateOptions::new(kind, 37, 8)), "{kind:?}");
+            assert_eq!(a.matches("<path ").count(), 37, "{kind:?}");
+        }
+    }
+}
