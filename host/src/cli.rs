@@ -86,6 +86,10 @@ pub struct SceneArgs {
     /// Do not load the system's fonts.
     #[arg(long)]
     pub no_system_fonts: bool,
+    /// GPU backend for GPU renderers (`vulkan`, `gl`, ...; `WGPU_BACKEND` overrides it).
+    #[arg(long)]
+    #[serde(default)]
+    pub backend: Option<String>,
     /// Folder (besides each scene's own) that `<image href>` may read from (repeatable).
     #[arg(long = "resources", value_name = "DIR")]
     pub resource_roots: Vec<PathBuf>,
@@ -390,7 +394,12 @@ impl SceneArgs {
                 .map(|d| d.to_string_lossy().into_owned().into())
                 .collect(),
             system_fonts: !self.no_system_fonts,
-            properties: Vec::<Property>::new().into(),
+            properties: self
+                .backend
+                .iter()
+                .map(|b| Property::new("backend", b.as_str()))
+                .collect::<Vec<Property>>()
+                .into(),
         }
     }
 }

@@ -3,6 +3,7 @@
 mod support;
 
 mod faults;
+mod gpu;
 mod list;
 mod overhead;
 mod run;

@@ -33,6 +33,7 @@ pub fn ensure_plugins() {
             "libvgpu_fixture_faulty.so",
             "libvgpu_lyon.so",
             "libvgpu_libtess2.so",
+            "libvgpu_wgpu_tess.so",
         ];
         if needed.iter().all(|n| target_dir().join(n).is_file()) {
             return;
@@ -186,4 +187,21 @@ pub fn old_abi_plugin() -> PathBuf {
             base.join("target/release/libvgpu_fixture_old_abi.so")
         })
         .clone()
+}
+
+/// Reads a PNG written by the host (straight-alpha RGBA8).
+pub fn read_png(path: &Path) -> vgpu_host::analyze::image::Rgba {
+    let decoder = png::Decoder::new(std::io::BufReader::new(
+        std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display())),
+    ));
+    let mut reader = decoder.read_info().unwrap();
+    let mut data = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut data).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgba);
+    data.truncate(info.buffer_size());
+    vgpu_host::analyze::image::Rgba {
+        width: info.width,
+        height: info.height,
+        data,
+    }
 }

@@ -3,6 +3,7 @@
 
 pub mod fit;
 pub mod geometry;
+pub mod image;
 
 use serde::{Deserialize, Serialize};
 

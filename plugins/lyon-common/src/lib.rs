@@ -221,9 +221,20 @@ impl SceneTessellator {
         options: TessOptions,
     ) -> Option<Result<Mesh, PluginError>> {
         let cmd = scene.commands.get(index)?;
+        self.command_mesh(&scene.paths, cmd, index, options)
+    }
+
+    /// Tessellates a fill or stroke whose paths index into `paths`; the mesh is labelled with
+    /// `index`. `None` for other commands.
+    pub fn command_mesh(
+        &mut self,
+        paths: &[api::Path],
+        cmd: &Command,
+        index: usize,
+        options: TessOptions,
+    ) -> Option<Result<Mesh, PluginError>> {
         let path_of = |i: u32| {
-            scene
-                .paths
+            paths
                 .get(i as usize)
                 .ok_or_else(|| {
                     PluginError::invalid_input(format!("command {index} names a missing path {i}"))

@@ -1,0 +1,213 @@
+//! Image comparison on straight-alpha RGBA8: error figures and a diff picture. Pure.
+
+use serde::{Deserialize, Serialize};
+
+/// An RGBA8 image with straight (not premultiplied) alpha.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rgba {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// `width * height * 4` bytes.
+    pub data: Vec<u8>,
+}
+
+/// Why two images cannot be compared.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CompareError {
+    /// Different sizes.
+    #[error("images differ in size: {0}x{1} vs {2}x{3}")]
+    SizeMismatch(u32, u32, u32, u32),
+    /// A buffer does not hold `width * height * 4` bytes.
+    #[error("image buffer has {0} bytes, expected {1}")]
+    BadBuffer(usize, usize),
+}
+
+/// How two images differ. Pixels transparent in both are left out.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ImageDiff {
+    /// Pixels compared.
+    pub pixels: usize,
+    /// Mean absolute error per channel, 0..=255.
+    pub mae: f64,
+    /// Peak signal-to-noise ratio in dB (infinite for identical images).
+    pub psnr: f64,
+    /// Largest difference in any channel.
+    pub max_channel: u8,
+    /// Pixels with some channel differing by more than the threshold.
+    pub differing: usize,
+    /// `differing / pixels` (0 when nothing is compared).
+    pub differing_share: f64,
+    /// The threshold used for `differing` (resvg's own rule is 1).
+    pub threshold: u8,
+}
+
+impl ImageDiff {
+    /// Mean absolute error as a share of full scale.
+    pub fn mae_fraction(&self) -> f64 {
+        self.mae / 255.0
+    }
+}
+
+fn check(img: &Rgba) -> Result<(), CompareError> {
+    let want = img.width as usize * img.height as usize * 4;
+    if img.data.len() != want {
+        return Err(CompareError::BadBuffer(img.data.len(), want));
+    }
+    Ok(())
+}
+
+/// Compares `out` against `reference`; a pixel differs when any channel differs by more than
+/// `threshold`.
+pub fn compare(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<ImageDiff, CompareError> {
+    if (reference.width, reference.height) != (out.width, out.height) {
+        return Err(CompareError::SizeMismatch(
+            reference.width,
+            reference.height,
+            out.width,
+            out.height,
+        ));
+    }
+    check(reference)?;
+    check(out)?;
+    let (mut pixels, mut sum, mut sq, mut max, mut differing) = (0usize, 0u64, 0u64, 0u8, 0usize);
+    for (a, b) in reference.data.chunks_exact(4).zip(out.data.chunks_exact(4)) {
+        if a[3] == 0 && b[3] == 0 {
+            continue;
+        }
+        pixels += 1;
+        let mut worst = 0u8;
+        for c in 0..4 {
+            let d = a[c].abs_diff(b[c]);
+            worst = worst.max(d);
+            sum += d as u64;
+            sq += (d as u64) * (d as u64);
+        }
+        max = max.max(worst);
+        if worst > threshold {
+            differing += 1;
+        }
+    }
+    let n = (pixels * 4).max(1) as f64;
+    let mse = sq as f64 / n;
+    Ok(ImageDiff {
+        pixels,
+        mae: sum as f64 / n,
+        psnr: if mse == 0.0 {
+            f64::INFINITY
+        } else {
+            10.0 * (255.0f64 * 255.0 / mse).log10()
+        },
+        max_channel: max,
+        differing,
+        differing_share: if pixels == 0 {
+            0.0
+        } else {
+            differing as f64 / pixels as f64
+        },
+        threshold,
+    })
+}
+
+/// Reference, diff mask (red where a pixel differs by more than `threshold`, grey where it
+/// differs less, white where equal) and output, side by side.
+pub fn diff_image(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<Rgba, CompareError> {
+    compare(reference, out, threshold)?;
+    let (w, h) = (reference.width as usize, reference.height as usize);
+    let mut data = vec![0u8; w * 3 * h * 4];
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) * 4;
+            let a = &reference.data[i..i + 4];
+            let b = &out.data[i..i + 4];
+            let worst = (0..4).map(|c| a[c].abs_diff(b[c])).max().unwrap_or(0);
+            let mask = if worst > threshold {
+                [255, 0, 0, 255]
+            } else if worst > 0 {
+                [200, 200, 200, 255]
+            } else {
+                [255, 255, 255, 255]
+            };
+            let row = y * w * 3;
+            data[(row + x) * 4..(row + x) * 4 + 4].copy_from_slice(a);
+            data[(row + w + x) * 4..(row + w + x) * 4 + 4].copy_from_slice(&mask);
+            data[(row + 2 * w + x) * 4..(row + 2 * w + x) * 4 + 4].copy_from_slice(b);
+        }
+    }
+    Ok(Rgba {
+        width: reference.width * 3,
+        height: reference.height,
+        data,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn img(w: u32, h: u32, px: [u8; 4]) -> Rgba {
+        Rgba {
+            width: w,
+            height: h,
+            data: px
+                .iter()
+                .copied()
+                .cycle()
+                .take((w * h * 4) as usize)
+                .collect(),
+        }
+    }
+
+    #[test]
+    fn identical_images() {
+        let a = img(4, 3, [10, 20, 30, 255]);
+        let d = compare(&a, &a, 1).unwrap();
+        assert_eq!(
+            (d.pixels, d.mae, d.max_channel, d.differing),
+            (12, 0.0, 0, 0)
+        );
+        assert!(d.psnr.is_infinite());
+    }
+
+    #[test]
+    fn one_pixel_off_by_two() {
+        let a = img(4, 4, [100, 100, 100, 255]);
+        let mut b = a.clone();
+        b.data[0] = 102;
+        let d = compare(&a, &b, 1).unwrap();
+        assert_eq!((d.differing, d.max_channel), (1, 2));
+        assert!((d.mae - 2.0 / 64.0).abs() < 1e-12);
+        assert!((d.differing_share - 1.0 / 16.0).abs() < 1e-12);
+        assert_eq!(
+            compare(&a, &b, 2).unwrap().differing,
+            0,
+            "not more than the threshold"
+        );
+        let picture = diff_image(&a, &b, 1).unwrap();
+        assert_eq!((picture.width, picture.height), (12, 4));
+        assert_eq!(
+            &picture.data[16..20],
+            &[255, 0, 0, 255],
+            "the differing pixel is red in the mask"
+        );
+    }
+
+    #[test]
+    fn transparent_in_both_is_ignored() {
+        let mut a = img(2, 1, [0, 0, 0, 0]);
+        let mut b = a.clone();
+        a.data[4..8].copy_from_slice(&[50, 50, 50, 255]);
+        b.data[4..8].copy_from_slice(&[50, 50, 60, 255]);
+        b.data[0..4].copy_from_slice(&[9, 9, 9, 0]);
+        let d = compare(&a, &b, 1).unwrap();
+        assert_eq!(d.pixels, 1);
+        assert_eq!(d.max_channel, 10);
+    }
+
+    #[test]
+    fn different_sizes_are_refused() {
+        let e = compare(&img(2, 2, [0; 4]), &img(3, 2, [0; 4]), 1).unwrap_err();
+        assert_eq!(e.to_string(), "images differ in size: 2x2 vs 3x2");
+    }
+}

@@ -1,0 +1,188 @@
+//! wgpu-tess on whatever adapter the machine has (Mesa lavapipe in CI): it renders what resvg
+//! renders, within a stated tolerance, and pays for layers only when a scene has them. Without
+//! any adapter the tests say they were skipped and why.
+
+use std::path::{Path, PathBuf};
+
+use vgpu_host::analyze::image::compare;
+
+use crate::support::{host, only_run_dir, read_png, root, rows, scene_dir};
+
+/// Mean absolute error allowed per channel, as a share of full scale, against resvg at msaa 4.
+/// The two differ in anti-aliasing (4 samples vs analytic coverage) and in gradient
+/// interpolation details, so edges and ramps differ by a few levels.
+const MAE_LIMIT: f64 = 0.015;
+
+const EVENODD: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="128" height="128"><path d="M64 8 L96 120 L8 48 L120 48 L32 120 Z" fill="#a0a" fill-rule="evenodd"/><path d="M64 8 L96 120 L8 48 L120 48 L32 120 Z" fill="none" stroke="#000" stroke-width="1" transform="translate(0 0)"/></svg>"##;
+
+/// Runs both renderers on `scenes`; `None` (after saying why) when there is no GPU adapter.
+fn render_both(scenes: &Path, extra: &[&str]) -> Option<(PathBuf, Vec<serde_json::Value>)> {
+    let out = tempfile::tempdir().unwrap().keep();
+    let mut args = vec![
+        "run",
+        "--plugin",
+        "wgpu-tess",
+        "--plugin",
+        "resvg",
+        "--suite",
+        "render",
+        "--assets",
+        scenes.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--dry",
+        "1",
+        "--size",
+        "256",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    host(&args, None).ok();
+    let dir = only_run_dir(&out);
+    let rows = rows(&dir);
+    if let Some(r) = rows.iter().find(|r| {
+        r["plugin"] == "wgpu-tess"
+            && r["status"]
+                .as_str()
+                .unwrap()
+                .contains("no GPU adapter found")
+    }) {
+        eprintln!(
+            "skipped: wgpu-tess has no adapter here ({}); install mesa-vulkan-drivers for lavapipe",
+            r["status"]
+        );
+        return None;
+    }
+    Some((dir, rows))
+}
+
+fn row<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a serde_json::Value {
+    rows.iter()
+        .find(|r| r["plugin"] == plugin && r["scene"] == scene)
+        .unwrap_or_else(|| panic!("no row for {plugin} / {scene}"))
+}
+
+#[test]
+fn wgpu_tess_matches_resvg_on_basic_scenes() {
+    let scenes = scene_dir(
+        &["shapes.svg", "gradients.svg", "strokes.svg", "effects.svg"],
+        &[("evenodd.svg", EVENODD.as_bytes())],
+    );
+    let Some((dir, rows)) = render_both(scenes.path(), &[]) else {
+        return;
+    };
+    for scene in [
+        "shapes.svg",
+        "gradients.svg",
+        "strokes.svg",
+        "effects.svg",
+        "evenodd.svg",
+    ] {
+        let gpu = row(&rows, "wgpu-tess", scene);
+        assert_eq!(gpu["status"], "ok", "{scene}: {gpu}");
+        let reference = read_png(&dir.join(row(&rows, "resvg", scene)["image"].as_str().unwrap()));
+        let out = read_png(&dir.join(gpu["image"].as_str().unwrap()));
+        let d = compare(&reference, &out, 1).unwrap();
+        eprintln!(
+            "{scene}: mae {:.3} ({:.3}%), max {}, differing {:.2}%",
+            d.mae,
+            d.mae_fraction() * 100.0,
+            d.max_channel,
+            d.differing_share * 100.0
+        );
+        assert!(
+            d.mae_fraction() <= MAE_LIMIT,
+            "{scene}: mean absolute error {:.4} > {MAE_LIMIT}",
+            d.mae_fraction()
+        );
+    }
+    assert!(row(&rows, "wgpu-tess", "effects.svg")["device"]["adapter"].is_string());
+}
+
+#[test]
+fn layers_are_allocated_only_for_scenes_that_need_them() {
+    let scenes = scene_dir(&["shapes.svg", "effects.svg"], &[]);
+    let Some((_, rows)) = render_both(scenes.path(), &[]) else {
+        return;
+    };
+    let plain = &row(&rows, "wgpu-tess", "shapes.svg")["counters"];
+    assert_eq!(plain["layers_allocated"], 0.0, "{plain}");
+    assert_eq!(
+        plain["pipelines_created"], 1.0,
+        "only the fill pipeline: {plain}"
+    );
+    assert_eq!(
+        plain["draw_calls"], 1.0,
+        "one draw call for a scene without layers: {plain}"
+    );
+    let layered = &row(&rows, "wgpu-tess", "effects.svg")["counters"];
+    assert!(
+        layered["layers_allocated"].as_f64().unwrap() >= 1.0,
+        "{layered}"
+    );
+    assert_eq!(
+        layered["pipelines_created"], 2.0,
+        "fill + composite: {layered}"
+    );
+}
+
+#[test]
+fn msaa_knob_changes_the_edges_and_unsupported_counts_are_refused() {
+    let scenes = scene_dir(&["shapes.svg"], &[]);
+    let Some((dir1, rows1)) = render_both(scenes.path(), &["--knob", "msaa=1"]) else {
+        return;
+    };
+    let (dir4, rows4) =
+        render_both(scenes.path(), &["--knob", "msaa=4"]).expect("adapter seen above");
+    let img = |dir: &Path, rows: &[serde_json::Value]| {
+        read_png(
+            &dir.join(
+                row(rows, "wgpu-tess", "shapes.svg")["image"]
+                    .as_str()
+                    .unwrap(),
+            ),
+        )
+    };
+    let reference = read_png(
+        &dir4.join(
+            row(&rows4, "resvg", "shapes.svg")["image"]
+                .as_str()
+                .unwrap(),
+        ),
+    );
+    let e1 = compare(&reference, &img(&dir1, &rows1), 1).unwrap();
+    let e4 = compare(&reference, &img(&dir4, &rows4), 1).unwrap();
+    assert!(
+        e4.mae < e1.mae,
+        "4 samples are closer to the reference than 1: {} vs {}",
+        e4.mae,
+        e1.mae
+    );
+    assert_eq!(
+        row(&rows1, "wgpu-tess", "shapes.svg")["counters"]["msaa"],
+        1.0
+    );
+    let (_, rows16) =
+        render_both(scenes.path(), &["--knob", "msaa=16"]).expect("adapter seen above");
+    let r = row(&rows16, "wgpu-tess", "shapes.svg");
+    let status = r["status"].as_str().unwrap();
+    assert!(
+        status == "ok" || status.starts_with("unsupported: needs msaa 16 on"),
+        "{status}"
+    );
+}
+
+#[test]
+fn unsupported_effects_get_a_row_saying_what_is_missing() {
+    let scenes = scene_dir(&["layers.svg"], &[]);
+    let Some((_, rows)) = render_both(scenes.path(), &[]) else {
+        return;
+    };
+    assert_eq!(
+        row(&rows, "wgpu-tess", "layers.svg")["status"],
+        "unsupported: needs blend:multiply"
+    );
+    assert_eq!(row(&rows, "resvg", "layers.svg")["status"], "ok");
+    let _ = root();
+}
