@@ -52,6 +52,9 @@ pub enum Commands {
     List(ListArgs),
     /// Run the renderer suite: init, cold, dry, wet and readback timings per scene.
     Run(RunArgs),
+    /// What accuracy costs: every setting of each renderer knob, time against error, with the
+    /// Pareto front (`host run --suite sweep`).
+    Sweep(RunArgs),
     /// List the scenes of an assets folder with what each uses.
     Scenes(ScenesArgs),
     /// Measure the host's own cost: resvg in-process vs through the worker, and a null plugin.
@@ -60,6 +63,8 @@ pub enum Commands {
     BenchTessellation(BenchTessArgs),
     /// Write SVG scenes of N primitives of a kind (deterministic for a seed).
     Generate(GenerateArgs),
+    /// Render a resvg-style test suite and judge each test against its reference PNG.
+    Conformance(ConformanceArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -126,9 +131,9 @@ pub struct RunArgs {
     /// Folder the run's results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
-    /// Suites to run (repeatable): `render` (renderers), `tessellate`, `scaling`, `tolerance`
-    /// (tessellators). Default: all of them.
-    #[arg(long = "suite", value_name = "SUITE", value_parser = ["render", "tessellate", "scaling", "tolerance"])]
+    /// Suites to run (repeatable): `render`, `sweep` (renderers), `tessellate`, `scaling`,
+    /// `tolerance` (tessellators). Default: all of them.
+    #[arg(long = "suite", value_name = "SUITE", value_parser = ["render", "sweep", "tessellate", "scaling", "tolerance"])]
     pub suites: Vec<String>,
     /// Largest primitive count of the scaling suite.
     #[arg(long, default_value_t = 100_000)]
@@ -167,6 +172,8 @@ pub struct Suites {
     pub scaling: bool,
     /// Tessellation against tolerance.
     pub tolerance: bool,
+    /// Renderers over every setting of each knob: time against error.
+    pub sweep: bool,
 }
 
 impl Suites {
@@ -178,6 +185,7 @@ impl Suites {
             tessellate: on("tessellate"),
             scaling: on("scaling"),
             tolerance: on("tolerance"),
+            sweep: on("sweep"),
         }
     }
 
@@ -290,6 +298,33 @@ pub struct BenchTessArgs {
     pub csv: Option<PathBuf>,
 }
 
+/// `host conformance`.
+#[derive(Debug, Args)]
+pub struct ConformanceArgs {
+    /// Renderer to judge, by name or path (repeatable).
+    #[arg(short, long = "plugin", value_name = "NAME", required = true)]
+    pub plugins: Vec<String>,
+    /// The suite: a folder with `tests/<category>/**/name.svg` + `name.png`, `fonts/` and
+    /// `resources/` (the resvg test suite's layout).
+    #[arg(long)]
+    pub corpus: PathBuf,
+    /// Only tests whose path contains this text (e.g. `shapes/rect`).
+    #[arg(long)]
+    pub filter: Option<String>,
+    /// Set a knob on every renderer that has it (repeatable).
+    #[arg(long = "knob", value_name = "NAME=VALUE", value_parser = parse_knob)]
+    pub knobs: Vec<(String, String)>,
+    /// Time limit of one test in seconds.
+    #[arg(long, default_value_t = 30)]
+    pub timeout: u64,
+    /// Folder the results folder is created in.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Skip the in-process resvg baseline (run when the resvg plugin is judged).
+    #[arg(long)]
+    pub no_direct: bool,
+}
+
 /// `host generate`.
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
@@ -382,6 +417,7 @@ impl SceneArgs {
             font_dirs: self.font_dirs.clone(),
             system_fonts: !self.no_system_fonts,
             resource_roots: self.resource_roots.clone(),
+            ..SceneOptions::default()
         }
     }
 
@@ -409,13 +445,216 @@ pub fn execute(cli: Cli) -> Result<()> {
     match cli.command {
         Commands::List(args) => list(&cli.plugins, &args),
         Commands::Run(args) => run(&cli.plugins, &args),
+        Commands::Sweep(mut args) => {
+            args.suites = vec!["sweep".into()];
+            run(&cli.plugins, &args)
+        }
         Commands::Scenes(args) => scenes(&args),
         Commands::BenchOverhead(args) => crate::bench::overhead(&cli.plugins, &args),
         Commands::BenchTessellation(args) => crate::bench::tessellation(&cli.plugins, &args),
         Commands::Generate(args) => generate_files(&args),
+        Commands::Conformance(args) => conformance(&cli.plugins, &args),
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
     }
+}
+
+fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
+    use crate::conformance::{self as conf, Verdict};
+    if !args.corpus.join("tests").is_dir() {
+        bail!(
+            "{} has no tests/ folder (expected the resvg test suite's layout)",
+            args.corpus.display()
+        );
+    }
+    let reg = plugin_args.registry(&args.plugins);
+    let renderers = reg.select(&args.plugins, crate::load::Role::Renderer)?;
+    let cases = conf::collect(&args.corpus, args.filter.as_deref());
+    if cases.is_empty() {
+        bail!(
+            "no tests with reference images in {}",
+            args.corpus.join("tests").display()
+        );
+    }
+    let options = conf::scene_options(&args.corpus);
+    eprintln!("host: {} tests; loading scenes", cases.len());
+    let scenes = conf::scenes(&cases, &options);
+    plan::check_knob_names(&renderers, &args.knobs)?;
+    let jobs = plan::plan_render(
+        &renderers,
+        &scenes,
+        &PlanOptions {
+            size: 300,
+            knobs: args.knobs.clone(),
+        },
+    )?;
+    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let info = RunInfo {
+        run_id,
+        state: "running".into(),
+        host_version: crate::HOST_VERSION.into(),
+        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
+        git_revision: crate::git_revision(),
+        started: chrono::Utc::now().to_rfc3339(),
+        finished: None,
+        command: std::env::args().collect(),
+        args: serde_json::json!({ "corpus": args.corpus, "filter": args.filter, "plugins": args.plugins }),
+        machine: MachineInfo::collect(),
+        options: Default::default(),
+        plugins: renderers
+            .iter()
+            .flat_map(|p| plugin_records(p, &args.knobs))
+            .collect(),
+        scenes: vec![],
+    };
+    info.write(&run_dir)?;
+    let mut properties: Vec<Property> = conf::resvg_families()
+        .into_iter()
+        .map(|(g, f)| Property::new(format!("font_family.{g}"), f))
+        .collect();
+    properties.shrink_to_fit();
+    let run_options = RunOptions {
+        samples: SampleCounts {
+            dry: 0,
+            warmup: 0,
+            wet: 1,
+            readback: 1,
+        },
+        timeout: Duration::from_secs(args.timeout.max(1)),
+        init: InitOptions {
+            font_dirs: vec![args
+                .corpus
+                .join("fonts")
+                .to_string_lossy()
+                .into_owned()
+                .into()]
+            .into(),
+            system_fonts: false,
+            properties: properties.into(),
+        },
+        run_dir: run_dir.clone(),
+        save_images: true,
+        accuracy: false,
+        scene_options: options.clone(),
+        tess_samples: 0,
+        tess_warmup: 0,
+        tess_budget_ms: 0,
+        memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
+        interrupt: Default::default(),
+    };
+    let mut files_out = FileReporter::create(&run_dir)?;
+    let mut terminal = TerminalReporter::quiet_summary();
+    let (rows, _) = {
+        let mut runner = Runner::new(&renderers, &scenes, run_options)?;
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        runner.run(&jobs, vec![], &mut fan)
+    };
+    let outcomes: Vec<conf::Outcome> = rows
+        .iter()
+        .zip(jobs.iter())
+        .map(|(row, job)| conf::outcome(row, &cases[job.scene], &run_dir))
+        .collect();
+    let mut w = csv::Writer::from_path(run_dir.join("conformance.csv"))?;
+    for o in &outcomes {
+        w.serialize(o)?;
+    }
+    w.flush()?;
+    let tally = conf::tally(&outcomes);
+    let mut categories: Vec<String> = cases.iter().map(|c| c.category.clone()).collect();
+    categories.sort();
+    categories.dedup();
+    let names: Vec<String> = renderers
+        .iter()
+        .filter_map(|p| p.renderer.as_ref().map(|r| r.name.to_string()))
+        .collect();
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut header = vec![
+        "renderer".to_string(),
+        "category".to_string(),
+        "tests".to_string(),
+    ];
+    header.extend(Verdict::ALL.iter().map(|v| v.name().to_string()));
+    t.set_header(header);
+    for name in &names {
+        for cat in categories
+            .iter()
+            .chain(std::iter::once(&"total".to_string()))
+        {
+            let counts = tally
+                .get(&(name.clone(), cat.clone()))
+                .cloned()
+                .unwrap_or_default();
+            let total: usize = counts.values().sum();
+            let mut row = vec![name.clone(), cat.clone(), total.to_string()];
+            row.extend(
+                Verdict::ALL
+                    .iter()
+                    .map(|v| counts.get(v).copied().unwrap_or(0).to_string()),
+            );
+            t.add_row(row);
+        }
+    }
+    println!("{t}");
+    println!(
+        "strict: no pixel differs by more than 1 on any channel (resvg's rule); tolerant: mean error <= {}% and <= {}% of pixels differ",
+        conf::TOLERANT_MAE * 100.0,
+        conf::TOLERANT_PIXELS * 100.0
+    );
+    let cat_sizes: Vec<(String, usize)> = categories
+        .iter()
+        .map(|c| (c.clone(), cases.iter().filter(|x| &x.category == c).count()))
+        .collect();
+    let bars: Vec<(String, Vec<(usize, usize)>)> = names
+        .iter()
+        .map(|n| {
+            let counts = categories
+                .iter()
+                .map(|c| {
+                    let m = tally
+                        .get(&(n.clone(), c.clone()))
+                        .cloned()
+                        .unwrap_or_default();
+                    (
+                        m.get(&Verdict::Strict).copied().unwrap_or(0),
+                        m.get(&Verdict::Tolerant).copied().unwrap_or(0),
+                    )
+                })
+                .collect();
+            (n.clone(), counts)
+        })
+        .collect();
+    std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::plot::conformance_chart(&run_dir.join("plots/conformance.svg"), &cat_sizes, &bars)
+        .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    if names.iter().any(|n| n == "resvg") && !args.no_direct {
+        let direct = conf::direct_resvg(&cases, &args.corpus);
+        let direct_pass = direct.iter().filter(|p| **p).count();
+        let plugin_pass = outcomes
+            .iter()
+            .filter(|o| o.plugin == "resvg" && o.verdict == Verdict::Strict)
+            .count();
+        println!(
+            "resvg strict passes: plugin through the host {plugin_pass}, resvg called directly {direct_pass} (of {}): {}",
+            cases.len(),
+            if plugin_pass == direct_pass { "the host changes nothing" } else { "MISMATCH" }
+        );
+        let mut w = csv::Writer::from_path(run_dir.join("conformance-direct.csv"))?;
+        w.write_record(["test", "direct_strict_pass"])?;
+        for (c, p) in cases.iter().zip(&direct) {
+            w.write_record([c.name.as_str(), if *p { "true" } else { "false" }])?;
+        }
+        w.flush()?;
+    }
+    let mut info = info;
+    info.state = "complete".into();
+    info.finished = Some(chrono::Utc::now().to_rfc3339());
+    info.write(&run_dir)?;
+    if let Some(e) = files_out.error {
+        bail!("results in {} are incomplete: {e}", run_dir.display());
+    }
+    println!("results: {}", run_dir.display());
+    Ok(())
 }
 
 fn generate_files(args: &GenerateArgs) -> Result<()> {
@@ -645,7 +884,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     let renderers: Vec<(usize, &LoadedPlugin)> = plugins
         .iter()
         .enumerate()
-        .filter(|(_, p)| p.renderer.is_some() && suites.render)
+        .filter(|(_, p)| p.renderer.is_some() && (suites.render || suites.sweep))
         .collect();
     let tessellators: Vec<(usize, &LoadedPlugin)> = plugins
         .iter()
@@ -701,18 +940,37 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         size: args.size.max(1),
         knobs: args.knobs.clone(),
     };
-    let render_plugins: Vec<LoadedPlugin> = renderers.iter().map(|(_, p)| (*p).clone()).collect();
-    let mut jobs = plan::plan_render(
-        &render_plugins,
-        &scenes[..asset_scenes.len()],
-        &plan_options,
-    )?;
-    for (job, (pi, _)) in jobs.iter_mut().zip(
-        renderers
-            .iter()
-            .flat_map(|r| std::iter::repeat_n(*r, asset_scenes.len())),
-    ) {
-        job.plugin = pi;
+    let mut jobs = Vec::new();
+    for &(pi, plugin) in &renderers {
+        let one = std::slice::from_ref(plugin);
+        let assets = &scenes[..asset_scenes.len()];
+        let mut planned = Vec::new();
+        if suites.render {
+            planned.extend(plan::plan_render(one, assets, &plan_options)?);
+        }
+        if suites.sweep {
+            let info = plugin.renderer.as_ref().expect("renderers only");
+            for spec in info.knobs.iter() {
+                for value in sweep_values(&spec.kind, spec.name.as_str()) {
+                    let mut knobs = args.knobs.clone();
+                    knobs.push((spec.name.to_string(), value.clone()));
+                    let options = PlanOptions {
+                        knobs,
+                        ..plan_options.clone()
+                    };
+                    for mut job in plan::plan_render(one, assets, &options)? {
+                        job.label.suite = "sweep".into();
+                        job.label.setting = Some(format!("{}={value}", spec.name));
+                        planned.push(job);
+                    }
+                }
+            }
+        }
+        for mut job in planned {
+            job.plugin = pi;
+            job.label.job = crate::protocol::JobId(jobs.len() as u64);
+            jobs.push(job);
+        }
     }
     let sweep: Vec<(String, String)> = TOLERANCE_SWEEP
         .iter()
@@ -839,6 +1097,8 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         init: args.scenes.init_options(),
         run_dir: run_dir.clone(),
         save_images: !args.no_images,
+        accuracy: !args.no_images,
+        scene_options: args.scenes.options(),
         tess_samples: args.tess_samples,
         tess_warmup: args.tess_warmup,
         tess_budget_ms: args.tess_budget_ms,
@@ -927,6 +1187,30 @@ fn plugin_records(p: &LoadedPlugin, overrides: &[(String, String)]) -> Vec<Plugi
         });
     }
     out
+}
+
+/// The settings a sweep visits for a knob: both states of a switch, every choice, and for a
+/// tolerance the tessellation sweep's tolerances within range (else min, default, max).
+pub fn sweep_values(kind: &vgpu_plugin_api::KnobKind, name: &str) -> Vec<String> {
+    use vgpu_plugin_api::KnobKind as K;
+    match kind {
+        K::Bool { .. } => vec!["on".into(), "off".into()],
+        K::Int { choices, .. } => choices.iter().map(|c| c.to_string()).collect(),
+        K::Choice { choices, .. } => choices.iter().map(|c| c.to_string()).collect(),
+        K::Float {
+            min, max, default, ..
+        } => {
+            if name.contains("tolerance") {
+                TOLERANCE_SWEEP
+                    .iter()
+                    .filter(|t| (*min..=*max).contains(*t))
+                    .map(|t| t.to_string())
+                    .collect()
+            } else {
+                vec![min.to_string(), default.to_string(), max.to_string()]
+            }
+        }
+    }
 }
 
 /// The tolerances of the tolerance sweep.

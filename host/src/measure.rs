@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use crate::analyze::geometry;
+use crate::analyze::image::ImageDiff;
 use crate::analyze::{estimate, Estimate};
 use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage, TessSamples};
 
@@ -127,6 +128,9 @@ pub struct JobLabel {
     /// Generated scenes: how many primitives.
     #[serde(default)]
     pub primitives: Option<usize>,
+    /// Sweep jobs: the knob setting this job varies (`msaa=4`).
+    #[serde(default)]
+    pub setting: Option<String>,
 }
 
 fn render_suite() -> String {
@@ -190,6 +194,9 @@ pub struct Row {
     /// outline, in path units.
     #[serde(default)]
     pub error: Option<f64>,
+    /// Render jobs: the last frame against the reference (resvg, 4x supersampled).
+    #[serde(default)]
+    pub accuracy: Option<ImageDiff>,
 }
 
 fn series(v: &[u64]) -> Option<Estimate> {
@@ -224,6 +231,7 @@ impl Row {
             vertices: None,
             triangles: None,
             error: None,
+            accuracy: None,
         }
     }
 

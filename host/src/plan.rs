@@ -24,6 +24,8 @@ pub struct SceneEntry {
     pub loaded: Result<LoadedScene, SceneError>,
     /// For generated scenes: the primitive kind and count.
     pub generated: Option<(Primitive, usize)>,
+    /// An exact output size (conformance renders at the reference image's size).
+    pub size: Option<(u32, u32)>,
 }
 
 /// Lists the SVG files under each folder (recursively), sorted; a file is taken as is.
@@ -76,6 +78,7 @@ pub fn load_scenes(files: &[(String, PathBuf)], options: &scene::SceneOptions) -
             path: path.clone(),
             loaded: scene::load_with(path, &fontdb, &options.resource_roots),
             generated: None,
+            size: None,
         })
         .collect()
 }
@@ -210,9 +213,10 @@ pub fn plan_render(
         let info = plugin.renderer.as_ref().expect("renderers only");
         let knobs = knob_settings(info, &options.knobs)?;
         for (si, entry) in scenes.iter().enumerate() {
-            let (width, height) = match &entry.loaded {
-                Ok(s) => scene::output_size(&s.scene, options.size),
-                Err(_) => (0, 0),
+            let (width, height) = match (&entry.loaded, entry.size) {
+                (_, Some(size)) => size,
+                (Ok(s), None) => scene::output_size(&s.scene, options.size),
+                (Err(_), None) => (0, 0),
             };
             let settled = match &entry.loaded {
                 Err(e) => Some(Status::Error(format!("{}: {e}", entry.path.display()))),
@@ -235,6 +239,7 @@ pub fn plan_render(
                     suite: "render".into(),
                     primitive: entry.generated.map(|g| g.0.name().to_string()),
                     primitives: entry.generated.map(|g| g.1),
+                    setting: None,
                 },
                 kind: JobKind::Render,
                 plugin: pi,
@@ -355,6 +360,7 @@ pub fn plan_tessellation(
                         suite: suite.name.to_string(),
                         primitive: entry.generated.map(|g| g.0.name().to_string()),
                         primitives: entry.generated.map(|g| g.1),
+                        setting: None,
                     },
                     kind: JobKind::Tessellate {
                         measure_error: suite.measure_error,

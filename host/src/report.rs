@@ -18,13 +18,7 @@ use crate::scene::Profile;
 
 /// Writes straight-alpha RGBA8 as a PNG file.
 pub fn write_rgba_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std::io::Result<()> {
-    let file = BufWriter::new(File::create(path)?);
-    let mut enc = png::Encoder::new(file, width, height);
-    enc.set_color(png::ColorType::Rgba);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut w = enc.write_header().map_err(std::io::Error::other)?;
-    w.write_image_data(rgba).map_err(std::io::Error::other)?;
-    w.finish().map_err(std::io::Error::other)
+    crate::imagefile::write(path, width, height, rgba)
 }
 
 /// A plugin as recorded in `run.json`.
@@ -253,6 +247,10 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "triangles",
         "vertices",
         "error",
+        "mae",
+        "psnr_db",
+        "max_channel_error",
+        "differing_share",
         "counters",
     ])?;
     let opt = |v: Option<f64>| v.map(ms).unwrap_or_default();
@@ -301,10 +299,276 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
             r.triangles.map(|v| v.to_string()).unwrap_or_default(),
             r.vertices.map(|v| v.to_string()).unwrap_or_default(),
             r.error.map(|v| format!("{v:.6}")).unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.4}", a.mae))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.2}", a.psnr))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| a.max_channel.to_string())
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.5}", a.differing_share))
+                .unwrap_or_default(),
             counters.join(" "),
         ])?;
     }
     w.flush()
+}
+
+/// Writes `images/<plugin>/<scene>.diff.png` (reference | diff mask | output) for the `n`
+/// render jobs of each plugin with the largest mean error against the reference.
+pub fn write_worst_diffs(run_dir: &Path, rows: &[Row], n: usize) -> std::io::Result<()> {
+    let mut by_plugin: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.accuracy.as_ref().is_some_and(|a| a.differing > 0))
+    {
+        by_plugin.entry(&r.label.plugin).or_default().push(r);
+    }
+    for (_, mut list) in by_plugin {
+        list.sort_by(|a, b| {
+            let e = |r: &Row| r.accuracy.as_ref().map(|a| a.mae).unwrap_or(0.0);
+            e(b).total_cmp(&e(a))
+        });
+        for r in list.into_iter().take(n) {
+            let Some(image) = &r.image else { continue };
+            let out_path = run_dir.join(image);
+            let out = crate::imagefile::read(&out_path)?;
+            let stem = r.label.scene.replace(['/', '\\'], "__");
+            let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");
+            let reference = run_dir
+                .join("references")
+                .join(format!("{stem}-{}x{}.png", out.width, out.height));
+            let Ok(reference) = crate::imagefile::read(&reference) else {
+                continue;
+            };
+            if let Ok(d) = crate::analyze::image::diff_image(&reference, &out, 1) {
+                let path = out_path.with_extension("diff.png");
+                write_rgba_png(&path, d.width, d.height, &d.data)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// One aggregated sweep setting: means over the scenes it rendered.
+#[derive(Clone, Debug)]
+pub struct SweepPoint {
+    /// Renderer.
+    pub plugin: String,
+    /// `knob=value`.
+    pub setting: String,
+    /// Scenes rendered.
+    pub scenes: usize,
+    /// Mean wet-frame median (ms).
+    pub wet_ms: f64,
+    /// Mean dry median (ms).
+    pub dry_ms: f64,
+    /// Mean of the mean absolute errors (% of full scale).
+    pub error_pct: f64,
+    /// Mean share of pixels differing by more than 1 (%).
+    pub differing_pct: f64,
+    /// On the renderer's Pareto front.
+    pub pareto: bool,
+    /// Scenes that did not render (unsupported settings and failures).
+    pub failed: usize,
+}
+
+/// Aggregates the sweep rows per (renderer, setting) and marks each renderer's Pareto front.
+pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
+    let mut groups: BTreeMap<(String, String), Vec<&Row>> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        if let Some(s) = &r.label.setting {
+            groups
+                .entry((r.label.plugin.clone(), s.clone()))
+                .or_default()
+                .push(r);
+        }
+    }
+    let mut out: Vec<SweepPoint> = groups
+        .into_iter()
+        .map(|((plugin, setting), rs)| {
+            let ok: Vec<&&Row> = rs
+                .iter()
+                .filter(|r| r.is_ok() && r.accuracy.is_some() && r.wet.is_some())
+                .collect();
+            let failed = rs.len() - ok.len();
+            if ok.is_empty() {
+                return SweepPoint {
+                    plugin,
+                    setting,
+                    scenes: 0,
+                    wet_ms: f64::NAN,
+                    dry_ms: f64::NAN,
+                    error_pct: f64::NAN,
+                    differing_pct: f64::NAN,
+                    pareto: false,
+                    failed,
+                };
+            }
+            let n = ok.len() as f64;
+            let mean = |f: &dyn Fn(&Row) -> f64| ok.iter().map(|r| f(r)).sum::<f64>() / n;
+            SweepPoint {
+                plugin,
+                setting,
+                scenes: ok.len(),
+                wet_ms: mean(&|r| r.wet.as_ref().map(|e| e.median).unwrap_or(0.0) / 1e6),
+                dry_ms: mean(&|r| r.dry.as_ref().map(|e| e.median).unwrap_or(0.0) / 1e6),
+                error_pct: mean(&|r| {
+                    r.accuracy
+                        .as_ref()
+                        .map(|a| a.mae_fraction() * 100.0)
+                        .unwrap_or(0.0)
+                }),
+                differing_pct: mean(&|r| {
+                    r.accuracy
+                        .as_ref()
+                        .map(|a| a.differing_share * 100.0)
+                        .unwrap_or(0.0)
+                }),
+                pareto: false,
+                failed,
+            }
+        })
+        .collect();
+    let plugins: Vec<String> = out.iter().map(|p| p.plugin.clone()).collect();
+    for plugin in plugins {
+        // Settings that skipped scenes are not comparable, so they stay off the front.
+        let idx: Vec<usize> = (0..out.len())
+            .filter(|&i| out[i].plugin == plugin && out[i].scenes > 0 && out[i].failed == 0)
+            .collect();
+        let pts: Vec<(f64, f64)> = idx
+            .iter()
+            .map(|&i| (out[i].wet_ms, out[i].error_pct))
+            .collect();
+        for (k, on) in crate::analyze::pareto::pareto_front(&pts)
+            .into_iter()
+            .enumerate()
+        {
+            out[idx[k]].pareto = on;
+        }
+    }
+    out
+}
+
+/// The sweep table.
+pub fn sweep_table(points: &[SweepPoint]) -> comfy_table::Table {
+    let mut t = table(&[
+        "renderer",
+        "setting",
+        "scenes",
+        "wet ms",
+        "dry ms",
+        "error (mae %)",
+        "pixels > 1 (%)",
+        "pareto",
+    ]);
+    for p in points {
+        let f = |v: f64, d: usize| {
+            if v.is_nan() {
+                "-".to_string()
+            } else {
+                format!("{v:.d$}")
+            }
+        };
+        t.add_row([
+            p.plugin.clone(),
+            p.setting.clone(),
+            if p.failed > 0 {
+                format!("{} ({} not run)", p.scenes, p.failed)
+            } else {
+                p.scenes.to_string()
+            },
+            f(p.wet_ms, 3),
+            f(p.dry_ms, 3),
+            f(p.error_pct, 4),
+            f(p.differing_pct, 2),
+            if p.pareto { "*".into() } else { String::new() },
+        ]);
+    }
+    t
+}
+
+/// Writes `accuracy_cost.csv` (one line per sweep job, then one per aggregated setting) and
+/// `plots/accuracy_cost.svg`.
+pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
+    let points = sweep_points(rows);
+    if points.is_empty() {
+        return Ok(());
+    }
+    let mut w = csv::Writer::from_path(run_dir.join("accuracy_cost.csv"))?;
+    w.write_record([
+        "plugin",
+        "setting",
+        "scene",
+        "status",
+        "wet_median_ms",
+        "dry_median_ms",
+        "error_mae_pct",
+        "differing_pct",
+        "pareto",
+    ])?;
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        w.write_record([
+            r.label.plugin.clone(),
+            r.label.setting.clone().unwrap_or_default(),
+            r.label.scene.clone(),
+            r.status.clone(),
+            r.wet
+                .as_ref()
+                .map(|e| format!("{:.4}", e.median / 1e6))
+                .unwrap_or_default(),
+            r.dry
+                .as_ref()
+                .map(|e| format!("{:.4}", e.median / 1e6))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.5}", a.mae_fraction() * 100.0))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.4}", a.differing_share * 100.0))
+                .unwrap_or_default(),
+            String::new(),
+        ])?;
+    }
+    for p in &points {
+        w.write_record([
+            p.plugin.clone(),
+            p.setting.clone(),
+            "all".into(),
+            format!("{} scenes, {} not run", p.scenes, p.failed),
+            format!("{:.4}", p.wet_ms),
+            format!("{:.4}", p.dry_ms),
+            format!("{:.5}", p.error_pct),
+            format!("{:.4}", p.differing_pct),
+            p.pareto.to_string(),
+        ])?;
+    }
+    w.flush()?;
+    let mut series: BTreeMap<String, Vec<(f64, f64, bool, String)>> = BTreeMap::new();
+    for p in points.iter().filter(|p| p.scenes > 0 && p.failed == 0) {
+        series.entry(p.plugin.clone()).or_default().push((
+            p.wet_ms,
+            p.error_pct,
+            p.pareto,
+            p.setting.clone(),
+        ));
+    }
+    for pts in series.values_mut() {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    let series: Vec<_> = series.into_iter().collect();
+    std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::plot::accuracy_cost_chart(&run_dir.join("plots/accuracy_cost.svg"), &series)
+        .map_err(std::io::Error::other)
 }
 
 /// The scaling points of the rows (ok scaling rows with a count and a time).
@@ -545,6 +809,10 @@ impl Reporter for FileReporter {
             Event::RunFinished { rows, .. } => {
                 let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
                 self.note(r);
+                let r = write_worst_diffs(&self.run_dir, rows, 3);
+                self.note(r);
+                let r = write_sweep(&self.run_dir, rows);
+                self.note(r);
                 let r = write_tessellation_csvs(&self.run_dir, rows);
                 self.note(r);
             }
@@ -556,6 +824,7 @@ impl Reporter for FileReporter {
 /// Progress on the terminal (only when stderr is a terminal) and the summary table.
 pub struct TerminalReporter {
     bar: indicatif::ProgressBar,
+    tables: bool,
 }
 
 impl TerminalReporter {
@@ -571,7 +840,15 @@ impl TerminalReporter {
         } else {
             indicatif::ProgressBar::hidden()
         };
-        TerminalReporter { bar }
+        TerminalReporter { bar, tables: true }
+    }
+
+    /// Progress and status counts, without the per-job tables (for runs of a thousand jobs).
+    pub fn quiet_summary() -> TerminalReporter {
+        TerminalReporter {
+            tables: false,
+            ..TerminalReporter::new()
+        }
     }
 }
 
@@ -595,6 +872,7 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
         "wet ms (95% CI)",
         "p95/med",
         "readback ms",
+        "error vs ref",
     ]);
     let f = |v: Option<f64>| v.map(ms).unwrap_or_else(|| "-".into());
     for r in rows {
@@ -625,6 +903,16 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
             wet.unwrap_or_else(|| "-".into()),
             stability.unwrap_or_else(|| "-".into()),
             f(r.readback.as_ref().map(|e| e.median)),
+            r.accuracy
+                .as_ref()
+                .map(|a| {
+                    format!(
+                        "{:.3}% mae, {:.1}% px",
+                        a.mae_fraction() * 100.0,
+                        a.differing_share * 100.0
+                    )
+                })
+                .unwrap_or_else(|| "-".into()),
         ]);
     }
     t
@@ -792,6 +1080,12 @@ impl Reporter for TerminalReporter {
             }
             Event::RunFinished { rows, interrupted } => {
                 self.bar.finish_and_clear();
+                if !self.tables {
+                    for line in status_counts(rows) {
+                        println!("{line}");
+                    }
+                    return;
+                }
                 let render: Vec<Row> = rows
                     .iter()
                     .filter(|r| r.label.suite == "render")
@@ -799,6 +1093,10 @@ impl Reporter for TerminalReporter {
                     .collect();
                 if !render.is_empty() {
                     println!("{}", summary_table(&render));
+                }
+                if rows.iter().any(|r| r.label.suite == "sweep") {
+                    println!("what accuracy costs: each knob setting (others at defaults), means over the scenes; * = Pareto front (nothing both faster and more accurate)");
+                    println!("{}", sweep_table(&sweep_points(rows)));
                 }
                 if rows.iter().any(|r| r.label.suite == "tessellate") {
                     println!(

@@ -40,6 +40,10 @@ pub struct RunOptions {
     pub tess_warmup: usize,
     /// Time after which a tessellation job stops taking samples (it takes at least 3).
     pub tess_budget_ms: u64,
+    /// Whether render rows are compared with a reference image.
+    pub accuracy: bool,
+    /// Options the scenes were loaded with (the references load the same way).
+    pub scene_options: crate::scene::SceneOptions,
     /// Resident memory a worker may use before it is killed (`out of memory`).
     pub memory_limit: Option<u64>,
     /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
@@ -223,6 +227,7 @@ pub struct Runner<'a> {
     scene_dir: tempfile::TempDir,
     scene_files: HashMap<usize, PathBuf>,
     workers: HashMap<usize, Worker>,
+    references: crate::reference::References,
 }
 
 impl<'a> Runner<'a> {
@@ -239,10 +244,14 @@ impl<'a> Runner<'a> {
         Ok(Runner {
             plugins,
             scenes,
-            options,
             scene_dir: tempfile::Builder::new().prefix("vgpu-scenes-").tempdir()?,
             scene_files: HashMap::new(),
             workers: HashMap::new(),
+            references: crate::reference::References::new(
+                &options.scene_options,
+                Some(options.run_dir.join("references")),
+            ),
+            options,
         })
     }
 
@@ -425,6 +434,16 @@ impl<'a> Runner<'a> {
         Lost::Died(refined, stage)
     }
 
+    /// The last frame of a finished render job against the reference.
+    fn accuracy(&mut self, job: &Job, row: &Row) -> Option<crate::analyze::image::ImageDiff> {
+        let out = crate::imagefile::read(&self.options.run_dir.join(row.image.as_ref()?)).ok()?;
+        let entry = &self.scenes[job.scene];
+        let reference = self
+            .references
+            .get(&entry.path, &entry.name, out.width, out.height)?;
+        crate::analyze::image::compare(&reference, &out, 1).ok()
+    }
+
     fn image_path(&self, job: &Job) -> PathBuf {
         let scene = job.label.scene.replace(['/', '\\'], "__");
         let stem = scene.trim_end_matches(".svgz").trim_end_matches(".svg");
@@ -474,7 +493,11 @@ impl<'a> Runner<'a> {
                                 .to_string_lossy()
                                 .into_owned()
                         });
-                        Row::measured(job.label.clone(), samples, image)
+                        let mut row = Row::measured(job.label.clone(), samples, image);
+                        if self.options.accuracy {
+                            row.accuracy = self.accuracy(job, &row);
+                        }
+                        row
                     }
                     Ok(Samples::Tessellate(samples)) => {
                         let scene = match job.kind {

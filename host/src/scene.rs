@@ -58,6 +58,23 @@ pub struct SceneOptions {
     pub system_fonts: bool,
     /// Folders besides each scene's own folder that `<image href>` may read from.
     pub resource_roots: Vec<PathBuf>,
+    /// Generic font families: (`serif` | `sans-serif` | `cursive` | `fantasy` | `monospace`,
+    /// family name).
+    pub generic_families: Vec<(String, String)>,
+}
+
+/// Sets generic families on a font database.
+pub fn set_generic_families(db: &mut usvg::fontdb::Database, families: &[(String, String)]) {
+    for (generic, family) in families {
+        match generic.as_str() {
+            "serif" => db.set_serif_family(family.as_str()),
+            "sans-serif" => db.set_sans_serif_family(family.as_str()),
+            "cursive" => db.set_cursive_family(family.as_str()),
+            "fantasy" => db.set_fantasy_family(family.as_str()),
+            "monospace" => db.set_monospace_family(family.as_str()),
+            _ => {}
+        }
+    }
 }
 
 /// A font database shared by every scene of a run.
@@ -69,6 +86,7 @@ pub fn font_database(options: &SceneOptions) -> Arc<usvg::fontdb::Database> {
     for dir in &options.font_dirs {
         db.load_fonts_dir(dir);
     }
+    set_generic_families(&mut db, &options.generic_families);
     Arc::new(db)
 }
 

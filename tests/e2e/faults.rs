@@ -50,7 +50,7 @@ fn matrix_scenes() -> tempfile::TempDir {
 }
 
 fn run_args<'a>(scenes: &'a Path, out: &'a Path, plugins: &[&'a str]) -> Vec<&'a str> {
-    let mut args = vec!["run"];
+    let mut args = vec!["run", "--suite", "render"];
     for p in plugins {
         args.extend(["--plugin", p]);
     }
@@ -146,6 +146,8 @@ fn sigkill_mid_run_then_resume_gives_each_job_exactly_once() {
     let mut child = Command::new(host_bin())
         .args([
             "run",
+            "--suite",
+            "render",
             "--plugin",
             "resvg",
             "--assets",
@@ -236,6 +238,8 @@ fn ctrl_c_stops_cleanly_and_marks_the_run_interrupted() {
     let child = Command::new(host_bin())
         .args([
             "run",
+            "--suite",
+            "render",
             "--plugin",
             "resvg",
             "--assets",
@@ -346,6 +350,8 @@ fn hostile_svg_inputs_each_give_one_clear_row() {
     let run = host(
         &[
             "run",
+            "--suite",
+            "render",
             "--plugin",
             "resvg",
             "--assets",

@@ -2,6 +2,7 @@
 
 mod support;
 
+mod accuracy;
 mod faults;
 mod gpu;
 mod list;

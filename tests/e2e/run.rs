@@ -22,6 +22,8 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
     let run = host(
         &[
             "run",
+            "--suite",
+            "render",
             "--plugin",
             "resvg",
             "--assets",
@@ -165,6 +167,8 @@ fn a_plugin_named_by_path_runs_without_discovery() {
     host(
         &[
             "run",
+            "--suite",
+            "render",
             "--plugin",
             null.to_str().unwrap(),
             "--assets",
@@ -196,6 +200,8 @@ fn anti_alias_knob_changes_the_image() {
         host(
             &[
                 "run",
+                "--suite",
+                "render",
                 "--plugin",
                 "resvg",
                 "--assets",

@@ -4,6 +4,7 @@
 pub mod fit;
 pub mod geometry;
 pub mod image;
+pub mod pareto;
 
 use serde::{Deserialize, Serialize};
 

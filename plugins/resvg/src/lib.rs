@@ -7,14 +7,62 @@
 //! - `anti_alias` (on/off, default on): off forces `shape-rendering="crispEdges"` everywhere.
 //!
 //! # Limitations
-//! Text needs fonts: the ones named in `InitOptions::font_dirs` and, if asked, the system's.
+//! Text needs fonts: the ones named in `InitOptions::font_dirs` and, if asked, the system's;
+//! init properties `font_family.serif` (`sans-serif`, `cursive`, `fantasy`, `monospace`) set
+//! the generic families. Fonts are loaded once per process.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use vgpu_plugin_api::{
     knob, Counter, Features, InitOptions, KnobKind, KnobSetting, KnobSpec, KnobValue, Pixels,
     PluginError, Property, RendererInfo, RendererKind, RendererPlugin, Scene, SceneInput,
 };
+
+/// The font database for `options`, loaded once per process: parsing font files is not what
+/// `init` is there to measure, and conformance runs load the same fonts a thousand times.
+fn font_database(options: &InitOptions) -> Arc<usvg::fontdb::Database> {
+    type Key = (Vec<String>, bool, Vec<(String, String)>);
+    static CACHE: Mutex<Vec<(Key, Arc<usvg::fontdb::Database>)>> = Mutex::new(Vec::new());
+    let families: Vec<(String, String)> = options
+        .properties
+        .iter()
+        .filter_map(|p| {
+            p.key
+                .as_str()
+                .strip_prefix("font_family.")
+                .map(|g| (g.to_string(), p.value.to_string()))
+        })
+        .collect();
+    let key: Key = (
+        options.font_dirs.iter().map(|d| d.to_string()).collect(),
+        options.system_fonts,
+        families,
+    );
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, db)) = cache.iter().find(|(k, _)| *k == key) {
+        return db.clone();
+    }
+    let mut db = usvg::fontdb::Database::new();
+    if options.system_fonts {
+        db.load_system_fonts();
+    }
+    for dir in options.font_dirs.iter() {
+        db.load_fonts_dir(dir.as_str());
+    }
+    for (generic, family) in &key.2 {
+        match generic.as_str() {
+            "serif" => db.set_serif_family(family.as_str()),
+            "sans-serif" => db.set_sans_serif_family(family.as_str()),
+            "cursive" => db.set_cursive_family(family.as_str()),
+            "fantasy" => db.set_fantasy_family(family.as_str()),
+            "monospace" => db.set_monospace_family(family.as_str()),
+            _ => {}
+        }
+    }
+    let db = Arc::new(db);
+    cache.push((key, db.clone()));
+    db
+}
 
 /// resvg behind the renderer interface.
 #[derive(Default)]
@@ -48,15 +96,9 @@ impl RendererPlugin for ResvgRenderer {
     }
 
     fn init(&mut self, options: &InitOptions) -> Result<Vec<Property>, PluginError> {
-        let mut db = usvg::fontdb::Database::new();
-        if options.system_fonts {
-            db.load_system_fonts();
-        }
-        for dir in options.font_dirs.iter() {
-            db.load_fonts_dir(dir.as_str());
-        }
+        let db = font_database(options);
         let faces = db.len();
-        self.fontdb = Some(Arc::new(db));
+        self.fontdb = Some(db);
         Ok(vec![
             Property::new("device", "cpu (tiny-skia)"),
             Property::new("fonts", faces.to_string()),

@@ -1,0 +1,304 @@
+//! Conformance against a tree laid out as the resvg test suite
+//! (`tests/<category>/.../name.svg` + `name.png`, with `fonts/` and `resources/` beside):
+//! each test is rendered at its reference PNG's size and judged by resvg's strict rule (no
+//! pixel with a channel more than 1 off) and by a stated tolerant rule.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::analyze::image::{compare, ImageDiff, Rgba};
+use crate::measure::Row;
+use crate::plan::SceneEntry;
+use crate::scene::SceneOptions;
+
+/// The tolerant rule: mean absolute error at most this share of full scale ...
+pub const TOLERANT_MAE: f64 = 0.01;
+/// ... and at most this share of pixels differing by more than 1.
+pub const TOLERANT_PIXELS: f64 = 0.02;
+
+/// The generic families resvg's own test harness sets.
+pub fn resvg_families() -> Vec<(String, String)> {
+    [
+        ("serif", "Noto Serif"),
+        ("sans-serif", "Noto Sans"),
+        ("cursive", "Yellowtail"),
+        ("fantasy", "Sedgwick Ave Display"),
+        ("monospace", "Noto Mono"),
+    ]
+    .into_iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect()
+}
+
+/// One test of the suite.
+#[derive(Clone, Debug)]
+pub struct TestCase {
+    /// Path under `tests/`, e.g. `shapes/rect/simple-case.svg`.
+    pub name: String,
+    /// Top-level category (`shapes`, `filters`, ...).
+    pub category: String,
+    /// The SVG.
+    pub svg: PathBuf,
+    /// The reference PNG.
+    pub png: PathBuf,
+}
+
+/// Every test with a reference image under `<corpus>/tests`, sorted; `filter` keeps names
+/// containing it.
+pub fn collect(corpus: &Path, filter: Option<&str>) -> Vec<TestCase> {
+    let root = corpus.join("tests");
+    let files = crate::plan::scene_files(std::slice::from_ref(&root));
+    files
+        .into_iter()
+        .filter_map(|(name, svg)| {
+            let png = svg.with_extension("png");
+            if !png.is_file() || filter.is_some_and(|f| !name.contains(f)) {
+                return None;
+            }
+            let category = name.split('/').next().unwrap_or("").to_string();
+            Some(TestCase {
+                name,
+                category,
+                svg,
+                png,
+            })
+        })
+        .collect()
+}
+
+/// Scene loading options matching resvg's harness: the corpus fonts (no system fonts), the
+/// generic families, images read from anywhere in the corpus.
+pub fn scene_options(corpus: &Path) -> SceneOptions {
+    SceneOptions {
+        font_dirs: vec![corpus.join("fonts")],
+        system_fonts: false,
+        resource_roots: vec![corpus.to_path_buf()],
+        generic_families: resvg_families(),
+    }
+}
+
+/// A test's verdict.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// No pixel differs by more than 1.
+    Strict,
+    /// Within the tolerant rule.
+    Tolerant,
+    /// Rendered, but differs.
+    Failed,
+    /// The worker crashed or aborted.
+    Crashed,
+    /// Ran past the time limit.
+    TimedOut,
+    /// Needs features the renderer lacks.
+    Unsupported,
+    /// Another error (load error, plugin error, invalid output, no image).
+    Error,
+}
+
+impl Verdict {
+    /// Every verdict, in table order.
+    pub const ALL: [Verdict; 7] = [
+        Verdict::Strict,
+        Verdict::Tolerant,
+        Verdict::Failed,
+        Verdict::Crashed,
+        Verdict::TimedOut,
+        Verdict::Unsupported,
+        Verdict::Error,
+    ];
+
+    /// Column name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Strict => "passed (strict)",
+            Verdict::Tolerant => "passed (tolerant)",
+            Verdict::Failed => "failed",
+            Verdict::Crashed => "crashed",
+            Verdict::TimedOut => "timed out",
+            Verdict::Unsupported => "unsupported",
+            Verdict::Error => "error",
+        }
+    }
+}
+
+/// Judges a difference.
+pub fn judge(d: &ImageDiff) -> Verdict {
+    if d.differing == 0 {
+        Verdict::Strict
+    } else if d.mae_fraction() <= TOLERANT_MAE && d.differing_share <= TOLERANT_PIXELS {
+        Verdict::Tolerant
+    } else {
+        Verdict::Failed
+    }
+}
+
+/// One line of `conformance.csv`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Outcome {
+    /// Renderer.
+    pub plugin: String,
+    /// Test name.
+    pub test: String,
+    /// Category.
+    pub category: String,
+    /// Verdict.
+    pub verdict: Verdict,
+    /// The row's status.
+    pub status: String,
+    /// Mean absolute error per channel (0..255), when rendered.
+    pub mae: Option<f64>,
+    /// Pixels differing by more than 1.
+    pub differing: Option<usize>,
+    /// Their share.
+    pub differing_share: Option<f64>,
+    /// Largest channel difference.
+    pub max_channel: Option<u8>,
+}
+
+/// Reads a reference image.
+pub fn reference(png: &Path) -> Option<Rgba> {
+    crate::imagefile::read(png).ok()
+}
+
+/// The verdict of one finished row.
+pub fn outcome(row: &Row, case: &TestCase, run_dir: &Path) -> Outcome {
+    let mut o = Outcome {
+        plugin: row.label.plugin.clone(),
+        test: case.name.clone(),
+        category: case.category.clone(),
+        verdict: Verdict::Error,
+        status: row.status.clone(),
+        mae: None,
+        differing: None,
+        differing_share: None,
+        max_channel: None,
+    };
+    o.verdict = match row.status_kind.as_str() {
+        "ok" => {
+            let diff = row
+                .image
+                .as_ref()
+                .and_then(|i| crate::imagefile::read(&run_dir.join(i)).ok())
+                .zip(reference(&case.png))
+                .and_then(|(out, reference)| compare(&reference, &out, 1).ok());
+            match diff {
+                Some(d) => {
+                    o.mae = Some(d.mae);
+                    o.differing = Some(d.differing);
+                    o.differing_share = Some(d.differing_share);
+                    o.max_channel = Some(d.max_channel);
+                    judge(&d)
+                }
+                None => Verdict::Error,
+            }
+        }
+        "crashed" | "aborted" | "exited" | "out of memory" => Verdict::Crashed,
+        "timed out" => Verdict::TimedOut,
+        "unsupported" => Verdict::Unsupported,
+        _ => Verdict::Error,
+    };
+    o
+}
+
+/// Counts of verdicts per (plugin, category).
+pub type Tally = BTreeMap<(String, String), BTreeMap<Verdict, usize>>;
+
+/// Tallies outcomes per plugin and category, plus a `total` category.
+pub fn tally(outcomes: &[Outcome]) -> Tally {
+    let mut t: Tally = BTreeMap::new();
+    for o in outcomes {
+        for cat in [o.category.as_str(), "total"] {
+            *t.entry((o.plugin.clone(), cat.to_string()))
+                .or_default()
+                .entry(o.verdict)
+                .or_default() += 1;
+        }
+    }
+    t
+}
+
+/// resvg called directly, exactly as its own test harness does: the strict verdict of each
+/// test (`true` = pass), for checking that the host changes nothing.
+pub fn direct_resvg(cases: &[TestCase], corpus: &Path) -> Vec<bool> {
+    let fontdb = crate::scene::font_database(&scene_options(corpus));
+    cases
+        .iter()
+        .map(|case| {
+            let render = || -> Option<bool> {
+                let data = std::fs::read(&case.svg).ok()?;
+                let opt = usvg::Options {
+                    fontdb: fontdb.clone(),
+                    resources_dir: case.svg.parent().map(Path::to_path_buf),
+                    ..usvg::Options::default()
+                };
+                let tree = usvg::Tree::from_data(&data, &opt).ok()?;
+                let reference = reference(&case.png)?;
+                let mut pixmap = resvg::tiny_skia::Pixmap::new(reference.width, reference.height)?;
+                let ts = resvg::tiny_skia::Transform::from_scale(
+                    reference.width as f32 / tree.size().width(),
+                    reference.height as f32 / tree.size().height(),
+                );
+                resvg::render(&tree, ts, &mut pixmap.as_mut());
+                let mut out = pixmap.take();
+                crate::analyze::unpremultiply(&mut out);
+                let out = Rgba {
+                    width: reference.width,
+                    height: reference.height,
+                    data: out,
+                };
+                Some(compare(&reference, &out, 1).ok()?.differing == 0)
+            };
+            render().unwrap_or(false)
+        })
+        .collect()
+}
+
+/// The scenes of the suite, each at its reference's size.
+pub fn scenes(cases: &[TestCase], options: &SceneOptions) -> Vec<SceneEntry> {
+    let files: Vec<(String, PathBuf)> = cases
+        .iter()
+        .map(|c| (c.name.clone(), c.svg.clone()))
+        .collect();
+    let mut entries = crate::plan::load_scenes(&files, options);
+    for (e, c) in entries.iter_mut().zip(cases) {
+        e.size = reference(&c.png).map(|r| (r.width, r.height));
+    }
+    entries
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diff(differing: usize, pixels: usize, mae: f64) -> ImageDiff {
+        ImageDiff {
+            pixels,
+            mae,
+            psnr: 0.0,
+            max_channel: 0,
+            differing,
+            differing_share: differing as f64 / pixels as f64,
+            threshold: 1,
+        }
+    }
+
+    #[test]
+    fn verdict_rules() {
+        assert_eq!(judge(&diff(0, 100, 0.0)), Verdict::Strict);
+        assert_eq!(judge(&diff(1, 100, 0.5)), Verdict::Tolerant);
+        assert_eq!(
+            judge(&diff(3, 100, 0.5)),
+            Verdict::Failed,
+            "3% of pixels is past 2%"
+        );
+        assert_eq!(
+            judge(&diff(1, 100, 3.0)),
+            Verdict::Failed,
+            "mean error past 1%"
+        );
+    }
+}
