@@ -65,6 +65,8 @@ pub enum Commands {
     Generate(GenerateArgs),
     /// Render a resvg-style test suite and judge each test against its reference PNG.
     Conformance(ConformanceArgs),
+    /// What each effect costs: scene pairs identical but for one effect, frame-time ratios.
+    Effects(EffectsArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -325,6 +327,32 @@ pub struct ConformanceArgs {
     pub no_direct: bool,
 }
 
+/// `host effects`.
+#[derive(Debug, Args)]
+pub struct EffectsArgs {
+    /// Renderer, by name or path (repeatable). Default: every renderer found.
+    #[arg(short, long = "plugin", value_name = "NAME")]
+    pub plugins: Vec<String>,
+    /// Rounds; each renders both scenes of every pair, alternating which goes first.
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    /// Wet frames per scene and round.
+    #[arg(long, default_value_t = 20)]
+    pub frames: usize,
+    /// Longest output side in pixels.
+    #[arg(long, default_value_t = 256)]
+    pub size: u32,
+    /// Shapes per scene.
+    #[arg(long, default_value_t = 200)]
+    pub shapes: usize,
+    /// Time limit of one job in seconds.
+    #[arg(long, default_value_t = 60)]
+    pub timeout: u64,
+    /// Folder the results folder is created in.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+}
+
 /// `host generate`.
 #[derive(Debug, Args)]
 pub struct GenerateArgs {
@@ -454,6 +482,7 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::BenchTessellation(args) => crate::bench::tessellation(&cli.plugins, &args),
         Commands::Generate(args) => generate_files(&args),
         Commands::Conformance(args) => conformance(&cli.plugins, &args),
+        Commands::Effects(args) => effects(&cli.plugins, &args),
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
     }
@@ -653,6 +682,160 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
     if let Some(e) = files_out.error {
         bail!("results in {} are incomplete: {e}", run_dir.display());
     }
+    println!("results: {}", run_dir.display());
+    Ok(())
+}
+
+fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
+    let reg = plugin_args.registry(&args.plugins);
+    let renderers = reg.select(&args.plugins, crate::load::Role::Renderer)?;
+    if renderers.is_empty() {
+        bail!("no renderer plugins found (see `host list`)");
+    }
+    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let dir = run_dir.join("generated/effects");
+    std::fs::create_dir_all(&dir)?;
+    let pairs = crate::effects::pairs(args.shapes.max(1));
+    let mut files = Vec::new();
+    for p in &pairs {
+        for (side, text) in [("base", &p.base), ("with", &p.variant)] {
+            let path = dir.join(format!("{}-{side}.svg", p.name));
+            std::fs::write(&path, text)?;
+            files.push((format!("{}-{side}.svg", p.name), path));
+        }
+    }
+    let scene_options = SceneOptions {
+        system_fonts: true,
+        ..SceneOptions::default()
+    };
+    let scenes = plan::load_scenes(&files, &scene_options);
+    let samples = SampleCounts {
+        dry: 1,
+        warmup: 3,
+        wet: args.frames.max(1),
+        readback: 1,
+    };
+    let mut jobs = Vec::new();
+    for round in 0..args.rounds.max(1) {
+        for (pi, plugin) in renderers.iter().enumerate() {
+            let planned = plan::plan_render(
+                std::slice::from_ref(plugin),
+                &scenes,
+                &PlanOptions {
+                    size: args.size,
+                    knobs: vec![],
+                },
+            )?;
+            for (k, pair) in pairs.iter().enumerate() {
+                let mut two = [planned[2 * k].clone(), planned[2 * k + 1].clone()];
+                if round % 2 == 1 {
+                    two.swap(0, 1);
+                }
+                for mut job in two {
+                    let side = if job.scene % 2 == 0 { "base" } else { "with" };
+                    job.plugin = pi;
+                    job.samples = Some(samples);
+                    job.label.suite = "effects".into();
+                    job.label.setting = Some(format!("{}:{side}:{round}", pair.name));
+                    job.label.job = crate::protocol::JobId(jobs.len() as u64);
+                    jobs.push(job);
+                }
+            }
+        }
+    }
+    let info = RunInfo {
+        run_id,
+        state: "running".into(),
+        host_version: crate::HOST_VERSION.into(),
+        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
+        git_revision: crate::git_revision(),
+        started: chrono::Utc::now().to_rfc3339(),
+        finished: None,
+        command: std::env::args().collect(),
+        args: serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes }),
+        machine: MachineInfo::collect(),
+        options: Default::default(),
+        plugins: renderers
+            .iter()
+            .flat_map(|p| plugin_records(p, &[]))
+            .collect(),
+        scenes: vec![],
+    };
+    info.write(&run_dir)?;
+    let options = RunOptions {
+        samples,
+        timeout: Duration::from_secs(args.timeout.max(1)),
+        init: InitOptions {
+            system_fonts: true,
+            ..Default::default()
+        },
+        run_dir: run_dir.clone(),
+        save_images: false,
+        accuracy: false,
+        scene_options,
+        tess_samples: 0,
+        tess_warmup: 0,
+        tess_budget_ms: 0,
+        memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
+        interrupt: Default::default(),
+    };
+    let mut files_out = FileReporter::create(&run_dir)?;
+    let mut terminal = TerminalReporter::quiet_summary();
+    let (rows, _) = {
+        let mut runner = Runner::new(&renderers, &scenes, options)?;
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        runner.run(&jobs, vec![], &mut fan)
+    };
+    let costs = crate::effects::aggregate(&rows, &pairs);
+    let mut w = csv::Writer::from_path(run_dir.join("effects.csv"))?;
+    for c in &costs {
+        w.serialize(c)?;
+    }
+    w.flush()?;
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header([
+        "renderer",
+        "effect",
+        "without ms",
+        "with ms",
+        "ratio (95% CI over rounds)",
+        "status",
+    ]);
+    let f = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
+    for c in &costs {
+        let ratio = match (c.ratio, c.ratio_ci_low, c.ratio_ci_high) {
+            (Some(r), Some(lo), Some(hi)) => {
+                let mut s = format!("{r:.3} ({lo:.3}..{hi:.3})");
+                if c.effect.starts_with("unused") {
+                    s += if lo <= 1.0 && 1.0 <= hi {
+                        " costs nothing"
+                    } else {
+                        " MEASURABLE"
+                    };
+                }
+                s
+            }
+            _ => "-".into(),
+        };
+        t.add_row([
+            c.plugin.clone(),
+            c.effect.clone(),
+            f(c.base_ms),
+            f(c.with_ms),
+            ratio,
+            c.status.clone(),
+        ]);
+    }
+    println!("{t}");
+    println!(
+        "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
+        args.shapes, args.rounds
+    );
+    let mut info = info;
+    info.state = "complete".into();
+    info.finished = Some(chrono::Utc::now().to_rfc3339());
+    info.write(&run_dir)?;
     println!("results: {}", run_dir.display());
     Ok(())
 }
@@ -960,6 +1143,13 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                     };
                     for mut job in plan::plan_render(one, assets, &options)? {
                         job.label.suite = "sweep".into();
+                        // A sweep visits many settings: fewer samples each.
+                        job.samples = Some(SampleCounts {
+                            dry: args.dry.min(3),
+                            warmup: args.warmup.min(2),
+                            wet: args.frames.clamp(1, 10),
+                            readback: 1,
+                        });
                         job.label.setting = Some(format!("{}={value}", spec.name));
                         planned.push(job);
                     }

@@ -25,6 +25,7 @@ pub mod event;
 pub mod report;
 pub mod plot;
 pub mod conformance;
+pub mod effects;
 pub mod machine;
 pub mod bench;
 pub mod cli;

@@ -110,6 +110,8 @@ pub struct Job {
     pub knobs: Vec<KnobSetting>,
     /// Set when the job's outcome is known without running it.
     pub settled: Option<Status>,
+    /// Sample counts for this job, when not the run's (sweeps take fewer).
+    pub samples: Option<crate::protocol::SampleCounts>,
 }
 
 /// Knob values from the command line: `name=value`.
@@ -246,6 +248,7 @@ pub fn plan_render(
                 scene: si,
                 knobs: knobs.clone(),
                 settled,
+                samples: None,
             });
         }
     }
@@ -369,6 +372,7 @@ pub fn plan_tessellation(
                     scene: si,
                     knobs: knobs.clone(),
                     settled,
+                    samples: None,
                 });
             }
         }

@@ -350,7 +350,7 @@ impl<'a> Runner<'a> {
                     width: job.label.width,
                     height: job.label.height,
                     knobs: job.knobs.clone(),
-                    samples: self.options.samples,
+                    samples: job.samples.unwrap_or(self.options.samples),
                     init: self.options.init.clone(),
                     image_out,
                 })

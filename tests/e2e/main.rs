@@ -3,6 +3,7 @@
 mod support;
 
 mod accuracy;
+mod effects;
 mod faults;
 mod gpu;
 mod list;

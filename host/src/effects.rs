@@ -1,0 +1,255 @@
+//! What each effect costs: pairs of generated scenes, identical but for one effect, rendered
+//! in alternating rounds; the wet-frame ratio per round, and its 95% CI over rounds. Includes
+//! the check that an unused definition (a `<filter>` or `<mask>` nobody references) costs
+//! nothing.
+
+use std::fmt::Write;
+
+use crate::analyze::fit::t975;
+use crate::analyze::SplitMix64;
+
+/// One effect and the two scenes that isolate it.
+#[derive(Clone, Debug)]
+pub struct EffectPair {
+    /// Effect name (`group-opacity`, `blur`, ...).
+    pub name: &'static str,
+    /// What the variant adds.
+    pub what: &'static str,
+    /// The scene without the effect.
+    pub base: String,
+    /// The same scene with it.
+    pub variant: String,
+}
+
+/// `n` random closed curve paths; `paint` is the fill attribute value, `stroke` extra
+/// attributes for each path.
+fn shapes(n: usize, seed: u64, paint: &str, attrs: &str) -> String {
+    let mut rng = SplitMix64::new(seed);
+    let mut u = || (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let mut s = String::new();
+    for _ in 0..n {
+        let (cx, cy, r) = (20.0 + u() * 472.0, 20.0 + u() * 472.0, 10.0 + u() * 20.0);
+        let p = |a: f64, k: f64| format!("{:.2} {:.2}", cx + k * r * a.cos(), cy + k * r * a.sin());
+        let t = std::f64::consts::TAU;
+        let _ = writeln!(
+            s,
+            r#"<path d="M{} C{} {} {} C{} {} {} Z" fill="{paint}" {attrs}/>"#,
+            p(0.0, 1.0),
+            p(t * 0.15, 1.5),
+            p(t * 0.35, 1.5),
+            p(t * 0.5, 1.0),
+            p(t * 0.65, 0.6),
+            p(t * 0.85, 0.6),
+            p(0.0, 1.0)
+        );
+    }
+    s
+}
+
+fn svg(defs: &str, body: &str) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"512\" height=\"512\" viewBox=\"0 0 512 512\">\n<defs>{defs}</defs>\n{body}</svg>\n"
+    )
+}
+
+/// The effect pairs, `n` shapes each.
+pub fn pairs(n: usize) -> Vec<EffectPair> {
+    let solid = shapes(n, 7, "#2a7", "");
+    let plain = svg("", &solid);
+    let grad_defs = r##"<linearGradient id="g" x1="0" y1="0" x2="1" y2="1"><stop offset="0" stop-color="#2a7"/><stop offset="1" stop-color="#15c"/></linearGradient>"##;
+    let blur = r#"<filter id="f"><feGaussianBlur stdDeviation="3"/></filter>"#;
+    let mask = r#"<linearGradient id="mg"><stop offset="0" stop-color="white"/><stop offset="1" stop-color="black"/></linearGradient><mask id="m"><rect width="512" height="512" fill="url(#mg)"/></mask>"#;
+    let clip = r#"<clipPath id="c"><circle cx="256" cy="256" r="200"/></clipPath>"#;
+    let stroked = shapes(n, 7, "none", r##"stroke="#333" stroke-width="2""##);
+    let dashed = shapes(
+        n,
+        7,
+        "none",
+        r##"stroke="#333" stroke-width="2" stroke-dasharray="6 3""##,
+    );
+    vec![
+        EffectPair {
+            name: "group-opacity",
+            what: "everything in <g opacity=0.5>",
+            base: plain.clone(),
+            variant: svg("", &format!("<g opacity=\"0.5\">{solid}</g>")),
+        },
+        EffectPair {
+            name: "blur",
+            what: "everything under feGaussianBlur(3)",
+            base: plain.clone(),
+            variant: svg(blur, &format!("<g filter=\"url(#f)\">{solid}</g>")),
+        },
+        EffectPair {
+            name: "mask",
+            what: "everything under a gradient luminance mask",
+            base: plain.clone(),
+            variant: svg(mask, &format!("<g mask=\"url(#m)\">{solid}</g>")),
+        },
+        EffectPair {
+            name: "clip-path",
+            what: "everything clipped by a circle",
+            base: plain.clone(),
+            variant: svg(clip, &format!("<g clip-path=\"url(#c)\">{solid}</g>")),
+        },
+        EffectPair {
+            name: "gradient",
+            what: "linear gradient fills instead of solid",
+            base: plain.clone(),
+            variant: svg(grad_defs, &shapes(n, 7, "url(#g)", "")),
+        },
+        EffectPair {
+            name: "dash",
+            what: "dashed strokes instead of plain strokes",
+            base: svg("", &stroked),
+            variant: svg("", &dashed),
+        },
+        EffectPair {
+            name: "unused-filter",
+            what: "an unreferenced <filter> in <defs>",
+            base: plain.clone(),
+            variant: svg(blur, &solid),
+        },
+        EffectPair {
+            name: "unused-mask",
+            what: "an unreferenced <mask> in <defs>",
+            base: plain,
+            variant: svg(mask, &solid),
+        },
+    ]
+}
+
+/// Mean of per-round ratios with its 95% CI half-width (Student's t over rounds).
+pub fn ratio_ci(ratios: &[f64]) -> Option<(f64, f64)> {
+    if ratios.is_empty() {
+        return None;
+    }
+    let n = ratios.len() as f64;
+    let mean = ratios.iter().sum::<f64>() / n;
+    if ratios.len() < 2 {
+        return Some((mean, f64::INFINITY));
+    }
+    let var = ratios.iter().map(|r| (r - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    Some((mean, t975(ratios.len() - 1) * (var / n).sqrt()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pairs_differ_only_by_their_effect() {
+        for p in pairs(5) {
+            assert_ne!(p.base, p.variant, "{}", p.name);
+            assert_eq!(p.base.matches("<path ").count(), 5, "{}", p.name);
+            assert_eq!(p.variant.matches("<path ").count(), 5, "{}", p.name);
+        }
+    }
+
+    #[test]
+    fn ratio_interval() {
+        let (m, h) = ratio_ci(&[1.0, 1.02, 0.98]).unwrap();
+        assert!((m - 1.0).abs() < 1e-12 && h > 0.02 && h < 0.06, "{m} ± {h}");
+    }
+}
+
+/// One line of `effects.csv`.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct EffectCost {
+    /// Renderer.
+    pub plugin: String,
+    /// Effect.
+    pub effect: String,
+    /// What the variant adds.
+    pub what: String,
+    /// Rounds with both scenes measured.
+    pub rounds: usize,
+    /// Mean wet-frame median without the effect (ms).
+    pub base_ms: Option<f64>,
+    /// Mean wet-frame median with it (ms).
+    pub with_ms: Option<f64>,
+    /// Mean of the per-round ratios with / without.
+    pub ratio: Option<f64>,
+    /// Lower end of its 95% CI.
+    pub ratio_ci_low: Option<f64>,
+    /// Upper end of its 95% CI.
+    pub ratio_ci_high: Option<f64>,
+    /// `ok`, or why it was not measured (`unsupported: needs filter:feGaussianBlur`).
+    pub status: String,
+}
+
+/// Pairs the rows of an effects run (label `setting` = `<effect>:<base|with>:<round>`).
+pub fn aggregate(rows: &[crate::measure::Row], pairs: &[EffectPair]) -> Vec<EffectCost> {
+    use std::collections::BTreeMap;
+    let mut by: BTreeMap<(String, String, usize), [Option<&crate::measure::Row>; 2]> =
+        BTreeMap::new();
+    let mut plugins: Vec<String> = Vec::new();
+    for r in rows {
+        let Some(setting) = &r.label.setting else {
+            continue;
+        };
+        let parts: Vec<&str> = setting.split(':').collect();
+        let [effect, side, round] = parts[..] else {
+            continue;
+        };
+        let Ok(round) = round.parse::<usize>() else {
+            continue;
+        };
+        if !plugins.contains(&r.label.plugin) {
+            plugins.push(r.label.plugin.clone());
+        }
+        let slot = by
+            .entry((r.label.plugin.clone(), effect.to_string(), round))
+            .or_default();
+        slot[usize::from(side == "with")] = Some(r);
+    }
+    let mut out = Vec::new();
+    for plugin in &plugins {
+        for pair in pairs {
+            let rounds: Vec<&[Option<&crate::measure::Row>; 2]> = by
+                .iter()
+                .filter(|((p, e, _), _)| p == plugin && e == pair.name)
+                .map(|(_, v)| v)
+                .collect();
+            let mut ratios = Vec::new();
+            let (mut base, mut with) = (Vec::new(), Vec::new());
+            let mut status = "ok".to_string();
+            for [b, w] in rounds.iter().map(|r| **r) {
+                match (
+                    b.and_then(|r| r.wet.as_ref()),
+                    w.and_then(|r| r.wet.as_ref()),
+                ) {
+                    (Some(eb), Some(ew)) if eb.median > 0.0 => {
+                        ratios.push(ew.median / eb.median);
+                        base.push(eb.median / 1e6);
+                        with.push(ew.median / 1e6);
+                    }
+                    _ => {
+                        if let Some(bad) = [b, w].into_iter().flatten().find(|r| !r.is_ok()) {
+                            status = bad.status.clone();
+                        }
+                    }
+                }
+            }
+            let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+            let ci = ratio_ci(&ratios);
+            out.push(EffectCost {
+                plugin: plugin.clone(),
+                effect: pair.name.to_string(),
+                what: pair.what.to_string(),
+                rounds: ratios.len(),
+                base_ms: mean(&base),
+                with_ms: mean(&with),
+                ratio: ci.map(|c| c.0),
+                ratio_ci_low: ci.map(|c| c.0 - c.1),
+                ratio_ci_high: ci.map(|c| c.0 + c.1),
+                status: if ratios.is_empty() {
+                    status
+                } else {
+                    "ok".into()
+                },
+            });
+        }
+    }
+    out
+}
