@@ -26,6 +26,7 @@ pub mod report;
 pub mod plot;
 pub mod conformance;
 pub mod effects;
+pub mod stability;
 pub mod machine;
 pub mod bench;
 pub mod cli;

@@ -197,6 +197,81 @@ pub struct Row {
     /// Render jobs: the last frame against the reference (resvg, 4x supersampled).
     #[serde(default)]
     pub accuracy: Option<ImageDiff>,
+    /// Tessellation jobs with meshes: the triangles' area against each fill's exact area.
+    #[serde(default)]
+    pub area: Option<AreaCheck>,
+}
+
+/// Area conservation of a tessellation: for each fill, the summed triangle area against the
+/// path's exact area under its fill rule (f64, on the outline sampled with 1e-6 chords).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AreaCheck {
+    /// Fills checked.
+    pub fills: usize,
+    /// Fills whose area is off by more than the bound.
+    pub violations: usize,
+    /// The largest |mesh area - exact area|.
+    pub worst_diff: f64,
+    /// The exact area of that fill.
+    pub worst_exact: f64,
+    /// The bound for that fill: perimeter x (tolerance + 4 ulps of its largest coordinate).
+    pub worst_bound: f64,
+}
+
+/// Checks every fill mesh's area.
+pub fn area_check(
+    scene: &vgpu_plugin_api::Scene,
+    meshes: &[vgpu_plugin_api::Mesh],
+    tolerance: f64,
+) -> AreaCheck {
+    let mut c = AreaCheck {
+        fills: 0,
+        violations: 0,
+        worst_diff: 0.0,
+        worst_exact: 0.0,
+        worst_bound: 0.0,
+    };
+    let mut worst_ratio = -1.0;
+    for m in meshes {
+        let Some(vgpu_plugin_api::Command::Fill(f)) = scene.commands.get(m.command as usize) else {
+            continue;
+        };
+        let Some(path) = scene.paths.get(f.path as usize) else {
+            continue;
+        };
+        let polys = geometry::sample_outline(path, 1e-6);
+        let rule = if f.rule == vgpu_plugin_api::FillRule::EVEN_ODD {
+            geometry::Rule::EvenOdd
+        } else {
+            geometry::Rule::NonZero
+        };
+        let exact = geometry::fill_area(&polys, rule);
+        let got = geometry::mesh_area(m);
+        let big = path
+            .points
+            .iter()
+            .map(|p| p.x.abs().max(p.y.abs()))
+            .fold(0.0f32, f32::max) as f64;
+        let ulp = big * f32::EPSILON as f64;
+        let bound = geometry::perimeter(&polys) * (tolerance + 4.0 * ulp) + 1e-9;
+        let diff = (got - exact).abs();
+        c.fills += 1;
+        if diff.is_nan() || diff > bound {
+            c.violations += 1;
+        }
+        let ratio = if bound > 0.0 {
+            diff / bound
+        } else {
+            f64::INFINITY
+        };
+        if ratio > worst_ratio {
+            worst_ratio = ratio;
+            c.worst_diff = diff;
+            c.worst_exact = exact;
+            c.worst_bound = bound;
+        }
+    }
+    c
 }
 
 fn series(v: &[u64]) -> Option<Estimate> {
@@ -232,6 +307,7 @@ impl Row {
             triangles: None,
             error: None,
             accuracy: None,
+            area: None,
         }
     }
 
@@ -255,6 +331,13 @@ impl Row {
             .collect();
         if let (Some(scene), Some(meshes)) = (scene, &s.meshes) {
             row.error = fill_error(scene, meshes);
+            let tolerance = row
+                .label
+                .knobs
+                .get("tolerance")
+                .and_then(|t| t.parse().ok())
+                .unwrap_or(0.1);
+            row.area = Some(area_check(scene, meshes, tolerance));
         }
         row
     }

@@ -73,7 +73,18 @@ impl References {
         if let Some(hit) = self.cache.get(&key) {
             return hit.clone();
         }
-        let made = self.render(svg_path, width, height).map(Arc::new);
+        // resvg can panic on hostile geometry (a finding for the plugin, not a reason for the
+        // host to die): a panic here means "no reference".
+        let made = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            self.render(svg_path, width, height)
+        }))
+        .unwrap_or_else(|_| {
+            eprintln!(
+                "host: resvg panicked rendering the reference of {name}; no reference for it"
+            );
+            None
+        })
+        .map(Arc::new);
         if let (Some(img), Some(dir)) = (&made, &self.dir) {
             let stem = name.replace(['/', '\\'], "__");
             let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");

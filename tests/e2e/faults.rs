@@ -142,7 +142,19 @@ fn fault_matrix_in_one_run_records_every_job_once_with_its_status() {
 fn sigkill_mid_run_then_resume_gives_each_job_exactly_once() {
     let out = tempfile::tempdir().unwrap();
     let thesis = root().join("../shared/corpus/thesis");
-    let assets = root().join("assets");
+    let assets = crate::support::scene_dir(
+        &[
+            "city-map.svg",
+            "effects.svg",
+            "gradients.svg",
+            "layers.svg",
+            "paths-300.svg",
+            "shapes.svg",
+            "strokes.svg",
+        ],
+        &[],
+    );
+    let assets = assets.path();
     let mut child = Command::new(host_bin())
         .args([
             "run",

@@ -186,3 +186,37 @@ fn unsupported_effects_get_a_row_saying_what_is_missing() {
     assert_eq!(row(&rows, "resvg", "layers.svg")["status"], "ok");
     let _ = root();
 }
+
+#[test]
+fn regression_wgpu_tess_scene_whose_geometry_vanishes_renders_empty() {
+    // A flat cubic and a zero-width stroke tessellate to no triangles; the plugin used to bind
+    // an empty index buffer and panic.
+    let flat = br#"<svg xmlns="http://www.w3.org/2000/svg" width="50" height="50"><path d="M10 25 C20 25 30 25 40 25 Z"/><path d="M0 0 L50 50" stroke="black" stroke-width="0"/></svg>"#;
+    let scenes = scene_dir(&[], &[("vanishing.svg", flat)]);
+    let Some((_, rows)) = render_both(scenes.path(), &[]) else {
+        return;
+    };
+    assert_eq!(row(&rows, "wgpu-tess", "vanishing.svg")["status"], "ok");
+}
+
+#[test]
+fn regression_zero_length_gradient_paints_its_last_stop() {
+    let svg = br#"<svg xmlns="http://www.w3.org/2000/svg" width="50" height="50"><defs><linearGradient id="g" x1="0.5" x2="0.5"><stop offset="0" stop-color="red"/><stop offset="1" stop-color="blue"/></linearGradient></defs><rect width="50" height="50" fill="url(#g)"/></svg>"#;
+    let scenes = scene_dir(&[], &[("zero-gradient.svg", svg)]);
+    let Some((dir, rows)) = render_both(scenes.path(), &[]) else {
+        return;
+    };
+    let img = read_png(
+        &dir.join(
+            row(&rows, "wgpu-tess", "zero-gradient.svg")["image"]
+                .as_str()
+                .unwrap(),
+        ),
+    );
+    let centre = ((img.height / 2 * img.width + img.width / 2) * 4) as usize;
+    assert_eq!(
+        &img.data[centre..centre + 4],
+        &[0, 0, 255, 255],
+        "blue, the last stop"
+    );
+}

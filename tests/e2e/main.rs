@@ -9,4 +9,5 @@ mod gpu;
 mod list;
 mod overhead;
 mod run;
+mod stability;
 mod tessellation;

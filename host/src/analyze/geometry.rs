@@ -309,3 +309,138 @@ mod tests {
         assert!(poly.len() > 100);
     }
 }
+
+/// Which points a fill covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Rule {
+    /// Non-zero winding.
+    NonZero,
+    /// Odd winding.
+    EvenOdd,
+}
+
+/// The area a set of polygons covers under a fill rule, in f64. Each polygon is closed
+/// implicitly. Exact for polygons: the plane is cut into horizontal slabs at every vertex and
+/// every edge crossing, where each slab's covered length is linear in y (up to 3,000 edges;
+/// beyond that, crossings are not added as cuts and the result is exact only for
+/// non-crossing outlines).
+pub fn fill_area(polygons: &[Vec<P>], rule: Rule) -> f64 {
+    let mut edges: Vec<(P, P, i32)> = Vec::new();
+    for poly in polygons {
+        let n = poly.len();
+        for i in 0..n {
+            let (a, b) = (poly[i], poly[(i + 1) % n]);
+            if a[1] != b[1] && a.iter().chain(b.iter()).all(|v| v.is_finite()) {
+                let dir = if b[1] > a[1] { 1 } else { -1 };
+                let (lo, hi) = if a[1] < b[1] { (a, b) } else { (b, a) };
+                edges.push((lo, hi, dir));
+            }
+        }
+    }
+    if edges.is_empty() {
+        return 0.0;
+    }
+    let mut ys: Vec<f64> = edges.iter().flat_map(|(a, b, _)| [a[1], b[1]]).collect();
+    if edges.len() <= 3000 {
+        for i in 0..edges.len() {
+            for j in i + 1..edges.len() {
+                if let Some(y) = crossing_y(&edges[i], &edges[j]) {
+                    ys.push(y);
+                }
+            }
+        }
+    }
+    ys.sort_by(f64::total_cmp);
+    ys.dedup();
+    let x_at =
+        |e: &(P, P, i32), y: f64| e.0[0] + (e.1[0] - e.0[0]) * (y - e.0[1]) / (e.1[1] - e.0[1]);
+    let mut area = 0.0;
+    let mut xs: Vec<(f64, i32)> = Vec::new();
+    for w in ys.windows(2) {
+        let (ya, yb) = (w[0], w[1]);
+        let mid = 0.5 * (ya + yb);
+        xs.clear();
+        xs.extend(
+            edges
+                .iter()
+                .filter(|e| e.0[1] <= mid && mid < e.1[1])
+                .map(|e| (x_at(e, mid), e.2)),
+        );
+        xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut winding = 0;
+        let mut len = 0.0;
+        for k in 0..xs.len() {
+            winding += xs[k].1;
+            let inside = match rule {
+                Rule::NonZero => winding != 0,
+                Rule::EvenOdd => winding % 2 != 0,
+            };
+            if inside && k + 1 < xs.len() {
+                len += xs[k + 1].0 - xs[k].0;
+            }
+        }
+        area += len * (yb - ya);
+    }
+    area
+}
+
+/// The y where two edges cross strictly inside both, if they do.
+fn crossing_y(e: &(P, P, i32), f: &(P, P, i32)) -> Option<f64> {
+    let (p, r) = (e.0, [e.1[0] - e.0[0], e.1[1] - e.0[1]]);
+    let (q, s) = (f.0, [f.1[0] - f.0[0], f.1[1] - f.0[1]]);
+    let den = r[0] * s[1] - r[1] * s[0];
+    if den == 0.0 {
+        return None;
+    }
+    let qp = [q[0] - p[0], q[1] - p[1]];
+    let t = (qp[0] * s[1] - qp[1] * s[0]) / den;
+    let u = (qp[0] * r[1] - qp[1] * r[0]) / den;
+    (t > 0.0 && t < 1.0 && u > 0.0 && u < 1.0).then(|| p[1] + t * r[1])
+}
+
+/// The perimeter of a set of closed polygons.
+pub fn perimeter(polygons: &[Vec<P>]) -> f64 {
+    polygons
+        .iter()
+        .map(|p| {
+            (0..p.len())
+                .map(|i| dist(p[i], p[(i + 1) % p.len()]))
+                .sum::<f64>()
+        })
+        .sum()
+}
+
+#[cfg(test)]
+mod area_tests {
+    use super::*;
+
+    #[test]
+    fn exact_on_polygons() {
+        let square = vec![vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]];
+        assert_eq!(fill_area(&square, Rule::NonZero), 1.0);
+        assert_eq!(fill_area(&square, Rule::EvenOdd), 1.0);
+        // Bow-tie (10,10)-(90,90)-(90,10)-(10,90): two triangles of 1600 each.
+        let bowtie = vec![vec![[10.0, 10.0], [90.0, 90.0], [90.0, 10.0], [10.0, 90.0]]];
+        assert!((fill_area(&bowtie, Rule::NonZero) - 3200.0).abs() < 1e-9);
+        assert!((fill_area(&bowtie, Rule::EvenOdd) - 3200.0).abs() < 1e-9);
+        // Nested same-direction squares: nonzero fills all, even-odd leaves the hole.
+        let nested = vec![
+            vec![[5.0, 5.0], [95.0, 5.0], [95.0, 95.0], [5.0, 95.0]],
+            vec![[20.0, 20.0], [80.0, 20.0], [80.0, 80.0], [20.0, 80.0]],
+        ];
+        assert!((fill_area(&nested, Rule::NonZero) - 8100.0).abs() < 1e-9);
+        assert!((fill_area(&nested, Rule::EvenOdd) - 4500.0).abs() < 1e-9);
+        // Pentagram: even-odd leaves the centre pentagon out.
+        let star: Vec<P> = (0..5)
+            .map(|k| {
+                let a = -std::f64::consts::FRAC_PI_2 + k as f64 * 4.0 * std::f64::consts::PI / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        let (nz, eo) = (
+            fill_area(std::slice::from_ref(&star), Rule::NonZero),
+            fill_area(&[star], Rule::EvenOdd),
+        );
+        assert!(nz > eo && eo > 0.0, "{nz} {eo}");
+    }
+}

@@ -854,11 +854,15 @@ impl RendererPlugin for WgpuTess {
         if b.draws.is_empty() {
             b.draws.push(DrawData::default());
         }
+        // Buffers may not be empty: a scene whose geometry vanished (a flat curve, a zero-width
+        // stroke) still gets one degenerate triangle that no pass draws.
         if b.vertices.is_empty() {
             b.vertices.push(Vertex {
                 pos: [0.0; 2],
                 draw: 0,
             });
+        }
+        if b.indices.is_empty() {
             b.indices.extend([0, 0, 0]);
         }
         let gpu = self.gpu.as_mut().expect("checked above");

@@ -93,7 +93,8 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
         let a = d.p0.xy;
         let v = d.p0.zw - a;
         let l2 = dot(v, v);
-        let t = select(0.0, dot(in.grad - a, v) / l2, l2 > 0.0);
+        // A zero-length gradient paints its last stop (SVG).
+        let t = select(1.0, dot(in.grad - a, v) / l2, l2 > 0.0);
         color = gradient_color(d, t);
     } else {
         // Two-point conical gradient: the largest t whose circle, centred between the focal

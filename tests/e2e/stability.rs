@@ -1,0 +1,66 @@
+//! Numerical stability: the hard cases, the area check and the metamorphic checks.
+
+use crate::support::{host, only_run_dir, root};
+
+#[test]
+fn every_hard_case_parses_and_says_what_it_exercises() {
+    let files = vgpu_host::plan::scene_files(&[root().join("assets/hard")]);
+    assert!(files.len() >= 40, "{} hard cases", files.len());
+    let fontdb = vgpu_host::scene::font_database(&Default::default());
+    for (name, path) in files {
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.contains("<!-- exercises:") && text.contains("<!-- correct:"),
+            "{name} lacks its comment"
+        );
+        vgpu_host::scene::load(&path, &fontdb).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+}
+
+#[test]
+fn stability_survives_every_case_and_reports_where_renderers_break() {
+    let out = tempfile::tempdir().unwrap();
+    let run = host(
+        &[
+            "stability",
+            "--plugin",
+            "resvg",
+            "--plugin",
+            "lyon",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    let stdout = run.ok();
+    let dir = only_run_dir(out.path());
+    let mut r = csv::Reader::from_path(dir.join("stability.csv")).unwrap();
+    let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let cases = vgpu_host::plan::scene_files(&[root().join("assets/hard")]).len();
+    for plugin in ["resvg", "lyon"] {
+        let n = recs
+            .iter()
+            .filter(|x| &x[0] == plugin && !x[2].starts_with("metamorphic"))
+            .count();
+        assert_eq!(n, cases, "{plugin}: one verdict per case");
+    }
+    // lyon conserves area on every fill of every case (exact area in f64, tolerance bound).
+    for x in recs.iter().filter(|x| &x[0] == "lyon") {
+        assert_eq!(&x[4], "stable", "{:?}", x);
+    }
+    // The translation check passes at small offsets for resvg.
+    let line = stdout
+        .lines()
+        .find(|l| l.starts_with("resvg: translate:"))
+        .unwrap_or_else(|| panic!("{stdout}"));
+    assert!(line.contains("holds up to d = 1e"), "{line}");
+    let ok_small = recs
+        .iter()
+        .find(|x| &x[0] == "resvg" && &x[2] == "metamorphic d = 1e1")
+        .unwrap();
+    assert_eq!(&ok_small[4], "same");
+    assert!(
+        stdout.contains("resvg: scale up:") && stdout.contains("resvg: scale down:"),
+        "{stdout}"
+    );
+}
