@@ -92,6 +92,7 @@ fn worker_round(
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),
     };
@@ -344,6 +345,7 @@ fn lyon_worker_round(
         tess_samples: samples,
         tess_warmup: 1,
         tess_budget_ms: u64::MAX / 4,
+        monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),
     };

@@ -155,6 +155,11 @@ pub struct RunArgs {
     /// Do not write each job's last frame to images/.
     #[arg(long)]
     pub no_images: bool,
+    /// Sample a monitor during every job: `cpu`, `mem`, `sys` or `heartbeat`, with a
+    /// frequency: `--monitor cpu=10hz` (repeatable). Samples go to `monitors/<name>.csv`.
+    #[arg(long = "monitor", value_name = "NAME=FREQ", value_parser = crate::monitor::parse_spec)]
+    #[serde(default)]
+    pub monitors: Vec<crate::monitor::MonitorSpec>,
     /// Resident memory one worker may use before it is killed: `512M`, `4G`, `50%` of the
     /// machine's memory, or `off`.
     #[arg(long, default_value = "50%", value_parser = parse_memory)]
@@ -592,6 +597,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
@@ -800,6 +806,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
@@ -969,6 +976,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         tess_samples: 3,
         tess_warmup: 0,
         tess_budget_ms: 200,
+        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
@@ -1629,6 +1637,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         tess_samples: args.tess_samples,
         tess_warmup: args.tess_warmup,
         tess_budget_ms: args.tess_budget_ms,
+        monitors: args.monitors.clone(),
         memory_limit,
         interrupt,
     };

@@ -22,6 +22,13 @@ pub enum Event<'a> {
         /// `plugin / scene`.
         title: String,
     },
+    /// A job's monitors were sampled (sent just before its `JobFinished`).
+    Monitored {
+        /// The job's row.
+        row: &'a Row,
+        /// Every sample.
+        samples: &'a [crate::monitor::MonitorSample],
+    },
     /// A job ended, successfully or not; its row is final.
     JobFinished {
         /// The row.

@@ -200,6 +200,9 @@ pub struct Row {
     /// Tessellation jobs with meshes: the triangles' area against each fill's exact area.
     #[serde(default)]
     pub area: Option<AreaCheck>,
+    /// What the monitors saw (when any ran).
+    #[serde(default)]
+    pub monitor: Option<crate::monitor::MonitorSummary>,
 }
 
 /// Area conservation of a tessellation: for each fill, the summed triangle area against the
@@ -308,6 +311,7 @@ impl Row {
             error: None,
             accuracy: None,
             area: None,
+            monitor: None,
         }
     }
 

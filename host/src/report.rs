@@ -111,6 +111,7 @@ impl RunInfo {
 /// (flushed before the next job starts), `summary.csv` at the end.
 pub struct FileReporter {
     run_dir: PathBuf,
+    monitors: BTreeMap<String, csv::Writer<File>>,
     jsonl: BufWriter<File>,
     frames: csv::Writer<File>,
     /// The first write error, if any: reported once at the end.
@@ -136,6 +137,7 @@ impl FileReporter {
         frames.write_record(["job", "plugin", "scene", "frame", "ns"])?;
         let mut me = FileReporter {
             run_dir: run_dir.to_path_buf(),
+            monitors: BTreeMap::new(),
             jsonl,
             frames,
             error: None,
@@ -167,6 +169,50 @@ impl FileReporter {
         self.jsonl.get_ref().sync_data()?;
         self.write_frames(row)?;
         self.frames.flush()
+    }
+
+    /// Appends one job's samples to `monitors/<monitor>.csv` (timestamp, job, values).
+    fn write_monitor(
+        &mut self,
+        row: &Row,
+        samples: &[crate::monitor::MonitorSample],
+    ) -> std::io::Result<()> {
+        for s in samples {
+            if !self.monitors.contains_key(&s.monitor) {
+                let dir = self.run_dir.join("monitors");
+                std::fs::create_dir_all(&dir)?;
+                let path = dir.join(format!("{}.csv", s.monitor));
+                let fresh = !path.exists();
+                let file = File::options().create(true).append(true).open(&path)?;
+                let mut w = csv::WriterBuilder::new().flexible(true).from_writer(file);
+                if fresh {
+                    let mut header = vec![
+                        "job".to_string(),
+                        "plugin".into(),
+                        "scene".into(),
+                        "due_ms".into(),
+                        "late_ms".into(),
+                    ];
+                    header.extend(s.values.iter().map(|v| v.0.clone()));
+                    w.write_record(&header)?;
+                }
+                self.monitors.insert(s.monitor.clone(), w);
+            }
+            let w = self.monitors.get_mut(&s.monitor).expect("inserted above");
+            let mut rec = vec![
+                row.label.job.0.to_string(),
+                row.label.plugin.clone(),
+                row.label.scene.clone(),
+                format!("{:.3}", s.due_ms),
+                format!("{:.3}", s.late_ms),
+            ];
+            rec.extend(s.values.iter().map(|v| format!("{:.3}", v.1)));
+            w.write_record(&rec)?;
+        }
+        for w in self.monitors.values_mut() {
+            w.flush()?;
+        }
+        Ok(())
     }
 
     fn note(&mut self, r: std::io::Result<()>) {
@@ -210,6 +256,10 @@ fn ms(ns: f64) -> String {
     format!("{:.3}", ns / 1e6)
 }
 
+fn monitor_field(r: &Row, f: impl Fn(&crate::monitor::MonitorSummary) -> Option<String>) -> String {
+    r.monitor.as_ref().and_then(f).unwrap_or_default()
+}
+
 /// Writes `summary.csv`: one line per job.
 pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     let mut w = csv::Writer::from_path(path)?;
@@ -251,6 +301,10 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "psnr_db",
         "max_channel_error",
         "differing_share",
+        "cpu_mean_pct",
+        "cpu_max_pct",
+        "rss_peak_mb",
+        "monitor_missed_deadlines",
         "counters",
     ])?;
     let opt = |v: Option<f64>| v.map(ms).unwrap_or_default();
@@ -315,6 +369,13 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 .as_ref()
                 .map(|a| format!("{:.5}", a.differing_share))
                 .unwrap_or_default(),
+            monitor_field(r, |m| m.cpu_mean_pct.map(|v| format!("{v:.1}"))),
+            monitor_field(r, |m| m.cpu_max_pct.map(|v| format!("{v:.1}"))),
+            monitor_field(r, |m| {
+                m.rss_peak_bytes
+                    .map(|v| format!("{:.1}", v as f64 / 1048576.0))
+            }),
+            monitor_field(r, |m| Some(m.missed_deadlines.to_string())),
             counters.join(" "),
         ])?;
     }
@@ -806,6 +867,10 @@ impl Reporter for FileReporter {
                 let r = self.write_row(row);
                 self.note(r);
             }
+            Event::Monitored { row, samples } => {
+                let r = self.write_monitor(row, samples);
+                self.note(r);
+            }
             Event::RunFinished { rows, .. } => {
                 let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
                 self.note(r);
@@ -1046,6 +1111,38 @@ pub fn tolerance_table(rows: &[Row]) -> comfy_table::Table {
     t
 }
 
+/// Per plugin: mean CPU and peak resident memory of its workers, and missed monitor
+/// deadlines (printed only when monitors ran).
+pub fn monitor_lines(rows: &[Row]) {
+    let mut by: BTreeMap<&str, Vec<&crate::monitor::MonitorSummary>> = BTreeMap::new();
+    for r in rows {
+        if let Some(m) = &r.monitor {
+            by.entry(&r.label.plugin).or_default().push(m);
+        }
+    }
+    for (plugin, ms) in by {
+        let cpu: Vec<f64> = ms.iter().filter_map(|m| m.cpu_mean_pct).collect();
+        let rss = ms.iter().filter_map(|m| m.rss_peak_bytes).max();
+        let (samples, missed): (usize, usize) = ms
+            .iter()
+            .fold((0, 0), |a, m| (a.0 + m.samples, a.1 + m.missed_deadlines));
+        let mut line = format!("{plugin}: monitors took {samples} samples");
+        if !cpu.is_empty() {
+            line += &format!(
+                ", mean CPU {:.1}% of a core",
+                cpu.iter().sum::<f64>() / cpu.len() as f64
+            );
+        }
+        if let Some(b) = rss {
+            line += &format!(", peak RSS {:.1} MB", b as f64 / 1048576.0);
+        }
+        println!("{line}");
+        if missed > 0 {
+            eprintln!("host: warning: monitors of `{plugin}` missed {missed} deadlines (sampled late by more than one period)");
+        }
+    }
+}
+
 /// Status counts per plugin: `resvg: 7 ok, 1 error`.
 pub fn status_counts(rows: &[Row]) -> Vec<String> {
     let mut by_plugin: BTreeMap<&str, BTreeMap<&str, usize>> = BTreeMap::new();
@@ -1074,6 +1171,7 @@ impl Reporter for TerminalReporter {
             Event::RunStarted { jobs, .. } => self.bar.set_length(*jobs as u64),
             Event::JobStarted { title, .. } => self.bar.set_message(title.clone()),
             Event::JobFinished { .. } => self.bar.inc(1),
+            Event::Monitored { .. } => {}
             Event::WorkerLost { plugin, reason } => {
                 self.bar
                     .suspend(|| eprintln!("host: worker of `{plugin}` lost: {reason}; restarting"));
@@ -1115,6 +1213,7 @@ impl Reporter for TerminalReporter {
                 for line in status_counts(rows) {
                     println!("{line}");
                 }
+                monitor_lines(rows);
                 if *interrupted {
                     println!("interrupted: {} jobs finished", rows.len());
                 }

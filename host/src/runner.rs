@@ -44,6 +44,8 @@ pub struct RunOptions {
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
     pub scene_options: crate::scene::SceneOptions,
+    /// Monitors sampled during every job.
+    pub monitors: Vec<crate::monitor::MonitorSpec>,
     /// Resident memory a worker may use before it is killed (`out of memory`).
     pub memory_limit: Option<u64>,
     /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
@@ -228,6 +230,8 @@ pub struct Runner<'a> {
     scene_files: HashMap<usize, PathBuf>,
     workers: HashMap<usize, Worker>,
     references: crate::reference::References,
+    /// Samples of the last job's monitors, and its missed deadlines.
+    last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize)>,
 }
 
 impl<'a> Runner<'a> {
@@ -251,6 +255,7 @@ impl<'a> Runner<'a> {
                 &options.scene_options,
                 Some(options.run_dir.join("references")),
             ),
+            last_monitor: None,
             options,
         })
     }
@@ -370,16 +375,24 @@ impl<'a> Runner<'a> {
         let log = self.stderr_log(job.plugin);
         let log_start = std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0);
         let worker = self.worker(job.plugin)?;
+        let pid = worker.child.id();
+        // Monitors start together with the job (a barrier inside `start`).
+        let monitors = (!self.options.monitors.is_empty())
+            .then(|| crate::monitor::start(pid, &self.options.monitors));
+        let worker = self.workers.get_mut(&job.plugin).expect("worker present");
         if worker.send(&request).is_err() {
+            if let Some(m) = monitors {
+                self.last_monitor = Some(m.stop());
+            }
             let w = self.workers.remove(&job.plugin).expect("worker present");
             return Err(self.died(w.reap(), Some(Stage::Load), &log, log_start));
         }
         let mut stage = None;
-        loop {
+        let result = loop {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
                 w.kill();
-                return Err(Lost::Interrupted);
+                break Err(Lost::Interrupted);
             }
             let worker = self.workers.get_mut(&job.plugin).expect("worker present");
             if let (Some(limit), Some(rss)) =
@@ -388,35 +401,39 @@ impl<'a> Runner<'a> {
                 if rss > limit {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
                     w.kill();
-                    return Err(Lost::Died(Status::OutOfMemory, stage));
+                    break Err(Lost::Died(Status::OutOfMemory, stage));
                 }
             }
             if started.elapsed() >= timeout {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
                 w.kill();
-                return Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
+                break Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
             }
             match worker.replies.recv_timeout(POLL) {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
-                    return result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
+                    break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
                 Ok(Line::Reply(_)) | Err(RecvTimeoutError::Timeout) => {}
                 Ok(Line::Garbled(line)) => {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
                     w.kill();
                     let shown: String = line.chars().take(80).collect();
-                    return Err(Lost::Died(
+                    break Err(Lost::Died(
                         Status::Error(format!("worker protocol corrupted: `{shown}`")),
                         stage,
                     ));
                 }
                 Ok(Line::Closed) | Err(RecvTimeoutError::Disconnected) => {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
-                    return Err(self.died(w.reap(), stage, &log, log_start));
+                    break Err(self.died(w.reap(), stage, &log, log_start));
                 }
             }
+        };
+        if let Some(m) = monitors {
+            self.last_monitor = Some(m.stop());
         }
+        result
     }
 
     /// A dead worker's status, refined by what it printed on stderr during the job.
@@ -534,6 +551,13 @@ impl<'a> Runner<'a> {
             if let Ok(s) = &self.scenes[job.scene].loaded {
                 row.parse_ns = Some(s.parse_ns);
                 row.lower_ns = Some(s.lower_ns);
+            }
+            if let Some((samples, missed)) = self.last_monitor.take() {
+                row.monitor = Some(crate::monitor::summarize(&samples, missed));
+                reporter.event(&Event::Monitored {
+                    row: &row,
+                    samples: &samples,
+                });
             }
             reporter.event(&Event::JobFinished { row: &row });
             rows.push(row);

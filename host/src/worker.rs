@@ -16,6 +16,7 @@ use crate::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
 };
+use crate::trace;
 
 /// Takes the process's stdout for the protocol and points fd 1 at stderr, so a plugin that
 /// prints cannot corrupt the channel.
@@ -143,6 +144,9 @@ pub fn render_job(
         message: m,
     })?;
     stage(Stage::Init);
+    let scene_name = scene.file_name.to_string();
+    let span = |plugin: &str, what: &str| trace::range(&format!("{plugin}/{scene_name}/{what}"));
+    let init_range = span("renderer", "init");
     let t = Instant::now();
     let mut r: RendererBox = load::new_renderer(module)
         .map_err(|e| Failure {
@@ -158,45 +162,68 @@ pub fn render_job(
     ));
     let device = check(Stage::Init, r.init(&init))?;
     let init_ns = nanos(t);
+    drop(init_range);
+    let plugin = r
+        .info()
+        .into_result()
+        .map(|i| i.name.to_string())
+        .unwrap_or_else(|_| "renderer".into());
+    let span = |what: &str| span(&plugin, what);
     let knobs = RSlice::from_slice(&job.knobs);
     let (w, h) = (job.width, job.height);
 
     stage(Stage::Prepare);
+    let g = span("prepare (cold)");
     let t = Instant::now();
     check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
     let cold_prepare_ns = nanos(t);
+    drop(g);
     stage(Stage::Render);
+    let g = span("render (cold)");
     let t = Instant::now();
     check(Stage::Render, r.render())?;
     let cold_render_ns = nanos(t);
+    drop(g);
 
     let n = job.samples;
     let mut dry_ns = Vec::with_capacity(n.dry);
     let mut prepare_ns = Vec::with_capacity(n.dry);
     stage(Stage::Prepare);
-    for _ in 0..n.dry {
+    for i in 0..n.dry {
+        trace::mark(&format!("{plugin}/{scene_name}/dry sample {i}"));
+        let g = span("prepare");
         let t0 = Instant::now();
         check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
         let t1 = Instant::now();
+        drop(g);
+        let g = span("render (dry)");
+        let t1b = Instant::now();
         check(Stage::Render, r.render())?;
         let t2 = Instant::now();
+        drop(g);
+        let t2 = t2 - (t1b - t1);
         prepare_ns.push((t1 - t0).as_nanos() as u64);
         dry_ns.push((t2 - t0).as_nanos() as u64);
     }
     stage(Stage::Render);
     for _ in 0..n.warmup {
+        let _g = span("render (warm-up)");
         check(Stage::Render, r.render())?;
     }
     let mut wet_ns = Vec::with_capacity(n.wet);
-    for _ in 0..n.wet {
+    for i in 0..n.wet {
+        trace::mark(&format!("{plugin}/{scene_name}/wet sample {i}"));
+        let g = span("render");
         let t = Instant::now();
         check(Stage::Render, r.render())?;
         wet_ns.push(nanos(t));
+        drop(g);
     }
     stage(Stage::Readback);
     let mut readback_ns = Vec::with_capacity(n.readback);
     let mut pixels = None;
     for _ in 0..n.readback.max(1) {
+        let _g = span("readback");
         let t = Instant::now();
         let p = check(Stage::Readback, r.read_pixels())?;
         readback_ns.push(nanos(t));
@@ -269,10 +296,12 @@ pub fn tessellate_job(module: PluginModuleRef, job: &TessJob) -> Result<TessSamp
         last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
     }
     let mut times_ns = Vec::with_capacity(job.samples);
+    let name = format!("tessellator/{}/tessellate", scene.file_name);
     for i in 0..job.samples {
         if i >= 3 && started.elapsed() > budget {
             break;
         }
+        let _g = trace::range(&name);
         let t = Instant::now();
         let out = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
         times_ns.push(nanos(t));

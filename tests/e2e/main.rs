@@ -7,6 +7,7 @@ mod effects;
 mod faults;
 mod gpu;
 mod list;
+mod monitors;
 mod overhead;
 mod run;
 mod stability;
