@@ -121,15 +121,20 @@ fn null_plugin_path(explicit: &Option<PathBuf>) -> Result<PathBuf> {
         .with_context(|| format!("{name} not found; build the workspace (`cargo build --release --workspace`) or pass --null-plugin"))
 }
 
-/// Runs the benchmark and prints the table.
-pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
-    let scene_path = match &args.scene {
-        Some(p) => p.clone(),
+/// The scene given, or the thesis' Ghostscript_Tiger.svg from ../shared/corpus.
+fn tiger_or(scene: &Option<PathBuf>) -> Result<PathBuf> {
+    match scene {
+        Some(p) => Ok(p.clone()),
         None => workspace_root()
             .map(|r| r.join("../shared/corpus/thesis/Ghostscript_Tiger.svg"))
             .filter(|p| p.is_file())
-            .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene")?,
-    };
+            .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene"),
+    }
+}
+
+/// Runs the benchmark and prints the table.
+pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
+    let scene_path = tiger_or(&args.scene)?;
     let reg = plugin_args.registry(&[]);
     let resvg = reg
         .select(&["resvg".to_string()], Role::Renderer)?
@@ -359,13 +364,7 @@ fn lyon_worker_round(
 
 /// Runs `host bench-tessellation` and prints the table.
 pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()> {
-    let scene_path = match &args.scene {
-        Some(p) => p.clone(),
-        None => workspace_root()
-            .map(|r| r.join("../shared/corpus/thesis/Ghostscript_Tiger.svg"))
-            .filter(|p| p.is_file())
-            .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene")?,
-    };
+    let scene_path = tiger_or(&args.scene)?;
     let reg = plugin_args.registry(&[]);
     let lyon = reg
         .select(&["lyon".to_string()], Role::Tessellator)?

@@ -517,6 +517,41 @@ pub fn execute(cli: Cli) -> Result<()> {
     }
 }
 
+/// `run.json` of a tool run (conformance, effects, stability), state `running`.
+fn tool_run_info(
+    run_id: String,
+    args: serde_json::Value,
+    plugins: &[LoadedPlugin],
+    knobs: &[(String, String)],
+) -> RunInfo {
+    RunInfo {
+        run_id,
+        state: "running".into(),
+        host_version: crate::HOST_VERSION.into(),
+        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
+        git_revision: crate::git_revision(),
+        started: chrono::Utc::now().to_rfc3339(),
+        finished: None,
+        command: std::env::args().collect(),
+        args,
+        machine: MachineInfo::collect(),
+        options: Default::default(),
+        plugins: plugins
+            .iter()
+            .flat_map(|p| plugin_records(p, knobs))
+            .collect(),
+        scenes: vec![],
+    }
+}
+
+/// Marks a run complete in its `run.json`.
+fn finish_run_info(mut info: RunInfo, run_dir: &Path) -> Result<()> {
+    info.state = "complete".into();
+    info.finished = Some(chrono::Utc::now().to_rfc3339());
+    info.write(run_dir)?;
+    Ok(())
+}
+
 fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
     use crate::conformance::{self as conf, Verdict};
     if !args.corpus.join("tests").is_dir() {
@@ -547,24 +582,12 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         },
     )?;
     let (run_id, run_dir) = create_run_dir(&args.out)?;
-    let info = RunInfo {
+    let info = tool_run_info(
         run_id,
-        state: "running".into(),
-        host_version: crate::HOST_VERSION.into(),
-        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
-        git_revision: crate::git_revision(),
-        started: chrono::Utc::now().to_rfc3339(),
-        finished: None,
-        command: std::env::args().collect(),
-        args: serde_json::json!({ "corpus": args.corpus, "filter": args.filter, "plugins": args.plugins }),
-        machine: MachineInfo::collect(),
-        options: Default::default(),
-        plugins: renderers
-            .iter()
-            .flat_map(|p| plugin_records(p, &args.knobs))
-            .collect(),
-        scenes: vec![],
-    };
+        serde_json::json!({ "corpus": args.corpus, "filter": args.filter, "plugins": args.plugins }),
+        &renderers,
+        &args.knobs,
+    );
     info.write(&run_dir)?;
     let mut properties: Vec<Property> = conf::resvg_families()
         .into_iter()
@@ -705,10 +728,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         }
         w.flush()?;
     }
-    let mut info = info;
-    info.state = "complete".into();
-    info.finished = Some(chrono::Utc::now().to_rfc3339());
-    info.write(&run_dir)?;
+    finish_run_info(info, &run_dir)?;
     if let Some(e) = files_out.error {
         bail!("results in {} are incomplete: {e}", run_dir.display());
     }
@@ -773,24 +793,12 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
             }
         }
     }
-    let info = RunInfo {
+    let info = tool_run_info(
         run_id,
-        state: "running".into(),
-        host_version: crate::HOST_VERSION.into(),
-        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
-        git_revision: crate::git_revision(),
-        started: chrono::Utc::now().to_rfc3339(),
-        finished: None,
-        command: std::env::args().collect(),
-        args: serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes }),
-        machine: MachineInfo::collect(),
-        options: Default::default(),
-        plugins: renderers
-            .iter()
-            .flat_map(|p| plugin_records(p, &[]))
-            .collect(),
-        scenes: vec![],
-    };
+        serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes }),
+        &renderers,
+        &[],
+    );
     info.write(&run_dir)?;
     let options = RunOptions {
         samples,
@@ -863,10 +871,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
         args.shapes, args.rounds
     );
-    let mut info = info;
-    info.state = "complete".into();
-    info.finished = Some(chrono::Utc::now().to_rfc3339());
-    info.write(&run_dir)?;
+    finish_run_info(info, &run_dir)?;
     println!("results: {}", run_dir.display());
     Ok(())
 }
@@ -943,24 +948,12 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
             job.label.suite = "stability".into();
         }
     }
-    let info = RunInfo {
+    let info = tool_run_info(
         run_id,
-        state: "running".into(),
-        host_version: crate::HOST_VERSION.into(),
-        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
-        git_revision: crate::git_revision(),
-        started: chrono::Utc::now().to_rfc3339(),
-        finished: None,
-        command: std::env::args().collect(),
-        args: serde_json::json!({ "assets": hard, "size": args.size }),
-        machine: MachineInfo::collect(),
-        options: Default::default(),
-        plugins: plugins
-            .iter()
-            .flat_map(|p| plugin_records(p, &[]))
-            .collect(),
-        scenes: vec![],
-    };
+        serde_json::json!({ "assets": hard, "size": args.size }),
+        &plugins,
+        &[],
+    );
     info.write(&run_dir)?;
     let options = RunOptions {
         samples,
@@ -1173,10 +1166,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         st::META_MAE * 100.0,
         st::META_PIXELS * 100.0
     );
-    let mut info = info;
-    info.state = "complete".into();
-    info.finished = Some(chrono::Utc::now().to_rfc3339());
-    info.write(&run_dir)?;
+    finish_run_info(info, &run_dir)?;
     println!("results: {}", run_dir.display());
     Ok(())
 }

@@ -144,12 +144,13 @@ pub enum PlanError {
     },
 }
 
-/// The knob settings for one renderer: defaults, overridden by the command line.
-pub fn knob_settings(
-    info: &RendererInfo,
+/// Knob settings: each knob's default, overridden by the last matching `name=value`.
+fn settings(
+    plugin: &str,
+    knobs: &[vgpu_plugin_api::KnobSpec],
     overrides: &[(String, String)],
 ) -> Result<Vec<KnobSetting>, PlanError> {
-    info.knobs
+    knobs
         .iter()
         .map(|spec| {
             let value = match overrides
@@ -161,7 +162,7 @@ pub fn knob_settings(
                     .kind
                     .parse(text)
                     .map_err(|message| PlanError::BadKnob {
-                        plugin: info.name.to_string(),
+                        plugin: plugin.to_string(),
                         name: spec.name.to_string(),
                         message,
                     })?,
@@ -170,6 +171,14 @@ pub fn knob_settings(
             Ok(KnobSetting::new(spec.name.as_str(), value))
         })
         .collect()
+}
+
+/// The knob settings for one renderer: defaults, overridden by the command line.
+pub fn knob_settings(
+    info: &RendererInfo,
+    overrides: &[(String, String)],
+) -> Result<Vec<KnobSetting>, PlanError> {
+    settings(info.name.as_str(), &info.knobs, overrides)
 }
 
 fn knob_text(knobs: &[KnobSetting]) -> BTreeMap<String, String> {
@@ -255,32 +264,12 @@ pub fn plan_render(
     Ok(jobs)
 }
 
-/// The knob settings for one tessellator: defaults, then the command line, then `extra`.
+/// The knob settings for one tessellator: defaults, overridden by the command line.
 pub fn tess_knob_settings(
     info: &TessellatorInfo,
     overrides: &[(String, String)],
 ) -> Result<Vec<KnobSetting>, PlanError> {
-    info.knobs
-        .iter()
-        .map(|spec| {
-            let value = match overrides
-                .iter()
-                .rev()
-                .find(|(n, _)| n == spec.name.as_str())
-            {
-                Some((_, text)) => spec
-                    .kind
-                    .parse(text)
-                    .map_err(|message| PlanError::BadKnob {
-                        plugin: info.name.to_string(),
-                        name: spec.name.to_string(),
-                        message,
-                    })?,
-                None => spec.kind.default_value(),
-            };
-            Ok(KnobSetting::new(spec.name.as_str(), value))
-        })
-        .collect()
+    settings(info.name.as_str(), &info.knobs, overrides)
 }
 
 /// Why a tessellator cannot take a scene, if it cannot.

@@ -14,8 +14,8 @@ use tess2_sys::{
 };
 use vgpu_plugin_api as api;
 use vgpu_plugin_api::{
-    knob, Command, Counter, KnobKind, KnobSetting, KnobSpec, KnobValue, Mesh, PluginError, Scene,
-    Tessellation, TessellatorInfo, TessellatorPlugin,
+    Command, Counter, KnobSetting, Mesh, PluginError, Scene, Tessellation, TessellatorInfo,
+    TessellatorPlugin,
 };
 
 /// libtess2 behind the tessellator interface.
@@ -140,17 +140,7 @@ impl TessellatorPlugin for Libtess2 {
             version: "1.0.2 (tess2-sys 0.0.1)".into(),
             fill: true,
             stroke: false,
-            knobs: vec![KnobSpec {
-                name: "tolerance".into(),
-                doc: "largest distance between a curve and its flattening, in path units".into(),
-                kind: KnobKind::Float {
-                    min: 1e-4,
-                    max: 10.0,
-                    default: 0.1,
-                    log_scale: true,
-                },
-            }]
-            .into(),
+            knobs: vec![vgpu_lyon_common::tolerance_knob()].into(),
         }
     }
 
@@ -159,15 +149,7 @@ impl TessellatorPlugin for Libtess2 {
         scene: &Scene,
         knobs: &[KnobSetting],
     ) -> Result<Tessellation, PluginError> {
-        let tolerance = match knob(knobs, "tolerance") {
-            Some(KnobValue::Float(t)) => *t as f32,
-            _ => 0.1,
-        };
-        if tolerance.is_nan() || tolerance <= 0.0 {
-            return Err(PluginError::invalid_input(format!(
-                "tolerance {tolerance} is not positive"
-            )));
-        }
+        let tolerance = vgpu_lyon_common::tolerance_of(knobs)?;
         let mut meshes = Vec::new();
         let (mut vertices, mut triangles, mut skipped) = (0usize, 0usize, 0usize);
         for (i, cmd) in scene.commands.iter().enumerate() {

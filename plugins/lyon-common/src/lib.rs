@@ -13,6 +13,34 @@ use lyon::tessellation::{
 use vgpu_plugin_api as api;
 use vgpu_plugin_api::{Command, Mesh, PluginError, Scene};
 
+/// The `tolerance` knob of the lyon-based tessellators (path units, default 0.1).
+pub fn tolerance_knob() -> vgpu_plugin_api::KnobSpec {
+    vgpu_plugin_api::KnobSpec {
+        name: "tolerance".into(),
+        doc: "largest distance between a curve and its flattening, in path units".into(),
+        kind: vgpu_plugin_api::KnobKind::Float {
+            min: 1e-4,
+            max: 10.0,
+            default: 0.1,
+            log_scale: true,
+        },
+    }
+}
+
+/// The `tolerance` setting (0.1 when absent); refuses a non-positive value.
+pub fn tolerance_of(knobs: &[vgpu_plugin_api::KnobSetting]) -> Result<f32, PluginError> {
+    let t = match vgpu_plugin_api::knob(knobs, "tolerance") {
+        Some(vgpu_plugin_api::KnobValue::Float(t)) => *t as f32,
+        _ => 0.1,
+    };
+    if t.is_nan() || t <= 0.0 {
+        return Err(PluginError::invalid_input(format!(
+            "tolerance {t} is not positive"
+        )));
+    }
+    Ok(t)
+}
+
 /// lyon's point type, re-exported for plugins that do not depend on lyon themselves.
 pub use lyon::math::Point as LyonPoint;
 

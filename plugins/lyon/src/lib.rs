@@ -22,16 +22,7 @@ pub struct LyonTessellator {
 /// The knobs of a lyon-based tessellator.
 pub fn knobs() -> Vec<KnobSpec> {
     vec![
-        KnobSpec {
-            name: "tolerance".into(),
-            doc: "largest distance between a curve and its flattening, in path units".into(),
-            kind: KnobKind::Float {
-                min: 1e-4,
-                max: 10.0,
-                default: 0.1,
-                log_scale: true,
-            },
-        },
+        vgpu_lyon_common::tolerance_knob(),
         KnobSpec {
             name: "strokes".into(),
             doc: "tessellate strokes too (off: fills only)".into(),
@@ -56,15 +47,7 @@ impl TessellatorPlugin for LyonTessellator {
         scene: &Scene,
         knobs: &[KnobSetting],
     ) -> Result<Tessellation, PluginError> {
-        let tolerance = match knob(knobs, "tolerance") {
-            Some(KnobValue::Float(t)) => *t as f32,
-            _ => 0.1,
-        };
-        if tolerance.is_nan() || tolerance <= 0.0 {
-            return Err(PluginError::invalid_input(format!(
-                "tolerance {tolerance} is not positive"
-            )));
-        }
+        let tolerance = vgpu_lyon_common::tolerance_of(knobs)?;
         let strokes = !matches!(knob(knobs, "strokes"), Some(KnobValue::Bool(false)));
         let (meshes, t) = self
             .inner
