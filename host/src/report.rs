@@ -452,9 +452,26 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                 .push(r);
         }
     }
+    // Scenes a renderer cannot run at any setting (it lacks a feature they use) say nothing
+    // about its settings: they are left out of the comparison.
+    let mut runnable: BTreeMap<(String, String), bool> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        *runnable
+            .entry((r.label.plugin.clone(), r.label.scene.clone()))
+            .or_default() |= r.is_ok();
+    }
     let mut out: Vec<SweepPoint> = groups
         .into_iter()
         .map(|((plugin, setting), rs)| {
+            let rs: Vec<&Row> = rs
+                .into_iter()
+                .filter(|r| {
+                    runnable
+                        .get(&(r.label.plugin.clone(), r.label.scene.clone()))
+                        .copied()
+                        .unwrap_or(false)
+                })
+                .collect();
             let ok: Vec<&&Row> = rs
                 .iter()
                 .filter(|r| r.is_ok() && r.accuracy.is_some() && r.wet.is_some())
@@ -1219,5 +1236,69 @@ impl Reporter for TerminalReporter {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyze::{estimate, image::ImageDiff};
+    use crate::measure::{JobLabel, Status};
+    use crate::protocol::JobId;
+
+    fn row(setting: &str, scene: &str, ok: bool, wet_ms: f64, mae: f64) -> Row {
+        let label = JobLabel {
+            job: JobId(0),
+            plugin: "gpu".into(),
+            plugin_version: "1".into(),
+            plugin_path: Default::default(),
+            scene: scene.into(),
+            scene_path: Default::default(),
+            knobs: Default::default(),
+            width: 8,
+            height: 8,
+            suite: "sweep".into(),
+            primitive: None,
+            primitives: None,
+            setting: Some(setting.into()),
+        };
+        let status = if ok {
+            Status::Ok
+        } else {
+            Status::Unsupported(vec!["mask".into()])
+        };
+        let mut r = Row::failed(label, &status, None);
+        if ok {
+            r.wet = estimate(&[wet_ms * 1e6]);
+            r.accuracy = Some(ImageDiff {
+                pixels: 64,
+                mae,
+                psnr: 40.0,
+                max_channel: 3,
+                differing: 1,
+                differing_share: 1.0 / 64.0,
+                threshold: 1,
+            });
+        }
+        r
+    }
+
+    #[test]
+    fn regression_sweep_front_ignores_scenes_no_setting_can_run() {
+        // `masked.svg` needs a feature the renderer lacks at every setting; it used to keep
+        // every setting off the Pareto front.
+        let rows = vec![
+            row("msaa=1", "a.svg", true, 1.0, 2.0),
+            row("msaa=1", "masked.svg", false, 0.0, 0.0),
+            row("msaa=4", "a.svg", true, 2.0, 1.0),
+            row("msaa=4", "masked.svg", false, 0.0, 0.0),
+            row("msaa=8", "a.svg", false, 0.0, 0.0),
+            row("msaa=8", "masked.svg", false, 0.0, 0.0),
+        ];
+        let pts = sweep_points(&rows);
+        let get = |s: &str| pts.iter().find(|p| p.setting == s).unwrap();
+        assert!(get("msaa=1").pareto && get("msaa=4").pareto);
+        assert_eq!(get("msaa=1").failed, 0);
+        assert_eq!((get("msaa=8").failed, get("msaa=8").pareto), (1, false));
     }
 }
