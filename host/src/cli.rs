@@ -160,6 +160,11 @@ pub struct RunArgs {
     #[arg(long = "monitor", value_name = "NAME=FREQ", value_parser = crate::monitor::parse_spec)]
     #[serde(default)]
     pub monitors: Vec<crate::monitor::MonitorSpec>,
+    /// Print the CPU split (user, nice, system, idle, ...) second by second while each renderer
+    /// renders the largest scene (adds `--monitor sys=1hz`).
+    #[arg(long)]
+    #[serde(default)]
+    pub monitor_table: bool,
     /// Resident memory one worker may use before it is killed: `512M`, `4G`, `50%` of the
     /// machine's memory, or `off`.
     #[arg(long, default_value = "50%", value_parser = parse_memory)]
@@ -1627,12 +1632,35 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         tess_samples: args.tess_samples,
         tess_warmup: args.tess_warmup,
         tess_budget_ms: args.tess_budget_ms,
-        monitors: args.monitors.clone(),
+        monitors: {
+            let mut m = args.monitors.clone();
+            if args.monitor_table && !m.iter().any(|s| s.kind == crate::monitor::MonitorKind::Sys) {
+                m.push(crate::monitor::MonitorSpec {
+                    kind: crate::monitor::MonitorKind::Sys,
+                    hz: 1.0,
+                });
+            }
+            m
+        },
         memory_limit,
         interrupt,
     };
     let mut files_out = FileReporter::resume(&run_dir, &done)?;
     let mut terminal = TerminalReporter::new();
+    if args.monitor_table {
+        let largest = scenes[..asset_scenes.len()]
+            .iter()
+            .filter_map(|s| {
+                s.loaded
+                    .as_ref()
+                    .ok()
+                    .map(|l| (l.scene.paths.len(), s.name.clone()))
+            })
+            .max();
+        if let Some((_, name)) = largest {
+            terminal = terminal.with_cpu_table(name);
+        }
+    }
     let (rows, interrupted) = {
         let mut runner = Runner::new(&renderers, &scenes, options)?;
         let mut fan = Fanout(vec![&mut files_out, &mut terminal]);

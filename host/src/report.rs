@@ -907,6 +907,9 @@ impl Reporter for FileReporter {
 pub struct TerminalReporter {
     bar: indicatif::ProgressBar,
     tables: bool,
+    /// With `--monitor-table`: the scene whose per-second CPU split is tabled, and the `sys`
+    /// samples of each renderer's render job on it.
+    cpu_table: Option<(String, BTreeMap<String, Vec<crate::monitor::MonitorSample>>)>,
 }
 
 impl TerminalReporter {
@@ -922,7 +925,18 @@ impl TerminalReporter {
         } else {
             indicatif::ProgressBar::hidden()
         };
-        TerminalReporter { bar, tables: true }
+        TerminalReporter {
+            bar,
+            tables: true,
+            cpu_table: None,
+        }
+    }
+
+    /// Also prints the thesis-style table: the system's CPU split, second by second, while each
+    /// renderer renders `scene`.
+    pub fn with_cpu_table(mut self, scene: String) -> TerminalReporter {
+        self.cpu_table = Some((scene, BTreeMap::new()));
+        self
     }
 
     /// Progress and status counts, without the per-job tables (for runs of a thousand jobs).
@@ -1128,6 +1142,32 @@ pub fn tolerance_table(rows: &[Row]) -> comfy_table::Table {
     t
 }
 
+/// The per-second CPU split table.
+pub fn cpu_split_table(
+    by: &BTreeMap<String, Vec<crate::monitor::MonitorSample>>,
+) -> comfy_table::Table {
+    let channels = ["user", "nice", "system", "idle", "iowait", "irq", "softirq"];
+    let mut header = vec!["renderer", "second"];
+    header.extend(channels);
+    let mut t = table(&header);
+    for (plugin, samples) in by {
+        for s in samples {
+            let mut row = vec![plugin.clone(), format!("{:.0}", s.due_ms / 1000.0)];
+            for c in channels {
+                row.push(
+                    s.values
+                        .iter()
+                        .find(|v| v.0 == c)
+                        .map(|v| format!("{:.1}", v.1))
+                        .unwrap_or_else(|| "-".into()),
+                );
+            }
+            t.add_row(row);
+        }
+    }
+    t
+}
+
 /// Per plugin: mean CPU and peak resident memory of its workers, and missed monitor
 /// deadlines (printed only when monitors ran).
 pub fn monitor_lines(rows: &[Row]) {
@@ -1188,7 +1228,15 @@ impl Reporter for TerminalReporter {
             Event::RunStarted { jobs, .. } => self.bar.set_length(*jobs as u64),
             Event::JobStarted { title, .. } => self.bar.set_message(title.clone()),
             Event::JobFinished { .. } => self.bar.inc(1),
-            Event::Monitored { .. } => {}
+            Event::Monitored { row, samples } => {
+                if let Some((scene, by)) = &mut self.cpu_table {
+                    if &row.label.scene == scene && row.label.suite == "render" {
+                        by.entry(row.label.plugin.clone())
+                            .or_default()
+                            .extend(samples.iter().filter(|s| s.monitor == "sys").cloned());
+                    }
+                }
+            }
             Event::WorkerLost { plugin, reason } => {
                 self.bar
                     .suspend(|| eprintln!("host: worker of `{plugin}` lost: {reason}; restarting"));
@@ -1231,6 +1279,10 @@ impl Reporter for TerminalReporter {
                     println!("{line}");
                 }
                 monitor_lines(rows);
+                if let Some((scene, by)) = &self.cpu_table {
+                    println!("CPU split per second while rendering {scene} (% of all cores, from /proc/stat)");
+                    println!("{}", cpu_split_table(by));
+                }
                 if *interrupted {
                     println!("interrupted: {} jobs finished", rows.len());
                 }

@@ -109,3 +109,42 @@ fn a_1000hz_monitor_reports_missed_deadlines_instead_of_drifting() {
     );
     assert!(samples > 0);
 }
+
+#[test]
+fn monitor_table_prints_the_cpu_split_per_second() {
+    let faulty = plugin_file("vgpu_fixture_faulty");
+    let scenes = crate::support::scene_dir(&[], &[("spin1s@render.svg", SQUARE)]);
+    let out = tempfile::tempdir().unwrap();
+    let stdout = host(
+        &[
+            "run",
+            "--plugin",
+            faulty.to_str().unwrap(),
+            "--suite",
+            "render",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--frames",
+            "1",
+            "--dry",
+            "0",
+            "--warmup",
+            "0",
+            "--monitor-table",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    assert!(
+        stdout.contains("CPU split per second while rendering spin1s@render.svg"),
+        "{stdout}"
+    );
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("faulty") && l.contains('┆') && l.split('┆').count() == 9);
+    assert!(line.is_some(), "a row per second: {stdout}");
+    let mut r = csv::Reader::from_path(only_run_dir(out.path()).join("monitors/sys.csv")).unwrap();
+    assert!(r.headers().unwrap().iter().any(|h| h == "iowait"));
+}
