@@ -29,7 +29,7 @@ fn feature_analysis_finds_a_filter_in_every_filters_test_that_draws_one_and_none
     }
     // The tests that report no filter are the ones that draw none: an invalid or empty
     // reference, `filter="none"`, a filter on nothing, malformed filter functions, and
-    // feDisplacementMap's placeholder test that contains no filter at all.
+    // feDisplacementMap's simple case, which draws only a frame and no filter at all.
     let explained = |n: &str| {
         [
             "invalid",
