@@ -522,6 +522,28 @@ pub fn execute(cli: Cli) -> Result<()> {
     }
 }
 
+/// Runs the jobs of a tool (conformance, effects, stability): files as usual, progress and
+/// status counts on the terminal; the tool prints its own tables.
+fn run_tool_jobs(
+    plugins: &[LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+    jobs: &[plan::Job],
+    options: RunOptions,
+) -> Result<Vec<crate::measure::Row>> {
+    let run_dir = options.run_dir.clone();
+    let mut files_out = FileReporter::create(&run_dir)?;
+    let mut terminal = TerminalReporter::quiet_summary();
+    let (rows, _) = {
+        let mut runner = Runner::new(plugins, scenes, options)?;
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        runner.run(jobs, vec![], &mut fan)
+    };
+    if let Some(e) = files_out.error {
+        bail!("results in {} are incomplete: {e}", run_dir.display());
+    }
+    Ok(rows)
+}
+
 /// `run.json` of a tool run (conformance, effects, stability), state `running`.
 fn tool_run_info(
     run_id: String,
@@ -629,13 +651,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
-    let mut files_out = FileReporter::create(&run_dir)?;
-    let mut terminal = TerminalReporter::quiet_summary();
-    let (rows, _) = {
-        let mut runner = Runner::new(&renderers, &scenes, run_options)?;
-        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
-        runner.run(&jobs, vec![], &mut fan)
-    };
+    let rows = run_tool_jobs(&renderers, &scenes, &jobs, run_options)?;
     let outcomes: Vec<conf::Outcome> = rows
         .iter()
         .zip(jobs.iter())
@@ -734,9 +750,6 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         w.flush()?;
     }
     finish_run_info(info, &run_dir)?;
-    if let Some(e) = files_out.error {
-        bail!("results in {} are incomplete: {e}", run_dir.display());
-    }
     println!("results: {}", run_dir.display());
     Ok(())
 }
@@ -823,13 +836,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
-    let mut files_out = FileReporter::create(&run_dir)?;
-    let mut terminal = TerminalReporter::quiet_summary();
-    let (rows, _) = {
-        let mut runner = Runner::new(&renderers, &scenes, options)?;
-        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
-        runner.run(&jobs, vec![], &mut fan)
-    };
+    let rows = run_tool_jobs(&renderers, &scenes, &jobs, options)?;
     let costs = crate::effects::aggregate(&rows, &pairs);
     let mut w = csv::Writer::from_path(run_dir.join("effects.csv"))?;
     for c in &costs {
@@ -978,13 +985,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
-    let mut files_out = FileReporter::create(&run_dir)?;
-    let mut terminal = TerminalReporter::quiet_summary();
-    let (rows, _) = {
-        let mut runner = Runner::new(&plugins, &scenes, options)?;
-        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
-        runner.run(&jobs, vec![], &mut fan)
-    };
+    let rows = run_tool_jobs(&plugins, &scenes, &jobs, options)?;
     // Verdicts on the hard cases.
     let mut w = csv::Writer::from_path(run_dir.join("stability.csv"))?;
     w.write_record([

@@ -108,18 +108,10 @@ impl References {
         let base = svg_path.parent().map(Path::to_path_buf).unwrap_or_default();
         let mut roots = vec![base.clone()];
         roots.extend(self.roots.iter().cloned());
-        let default = usvg::ImageHrefResolver::default_string_resolver();
         let options = usvg::Options {
             resources_dir: Some(base),
             fontdb: self.fontdb.clone(),
-            image_href_resolver: usvg::ImageHrefResolver {
-                resolve_data: usvg::ImageHrefResolver::default_data_resolver(),
-                resolve_string: Box::new(move |href: &str, opts: &usvg::Options| {
-                    let base = opts.resources_dir.clone().unwrap_or_default();
-                    let real = vgpu_plugin_api::resolve_resource(href, &base, &roots)?;
-                    default(real.to_str()?, opts)
-                }),
-            },
+            image_href_resolver: crate::scene::confined_resolver(roots, false),
             ..usvg::Options::default()
         };
         let tree = usvg::Tree::from_data(&data, &options).ok()?;

@@ -117,9 +117,9 @@ pub fn gunzip(data: &[u8]) -> Result<Vec<u8>, SceneError> {
     Ok(out)
 }
 
-/// An image resolver that reads only files inside `roots`; anything else is skipped with a
-/// warning on stderr.
-fn confined_resolver(roots: Vec<PathBuf>) -> usvg::ImageHrefResolver<'static> {
+/// An image resolver that reads only files inside `roots`; anything else is skipped, with a
+/// warning on stderr when `warn` (scenes warn once, when they are loaded).
+pub fn confined_resolver(roots: Vec<PathBuf>, warn: bool) -> usvg::ImageHrefResolver<'static> {
     let default = usvg::ImageHrefResolver::default_string_resolver();
     usvg::ImageHrefResolver {
         resolve_data: usvg::ImageHrefResolver::default_data_resolver(),
@@ -128,9 +128,11 @@ fn confined_resolver(roots: Vec<PathBuf>) -> usvg::ImageHrefResolver<'static> {
             match api::resolve_resource(href, &base, &roots) {
                 Some(real) => default(real.to_str()?, opts),
                 None => {
-                    eprintln!(
+                    if warn {
+                        eprintln!(
                         "host: image `{href}` is outside the scene's resource folders; not read"
                     );
+                    }
                     None
                 }
             }
@@ -166,7 +168,7 @@ pub fn load_with(
     let options = usvg::Options {
         resources_dir: Some(base_dir.clone()),
         fontdb: fontdb.clone(),
-        image_href_resolver: confined_resolver(roots.clone()),
+        image_href_resolver: confined_resolver(roots.clone(), true),
         ..usvg::Options::default()
     };
     let t0 = Instant::now();

@@ -303,54 +303,71 @@ impl Gpu {
         ))
     }
 
-    fn blend() -> wgpu::BlendState {
-        wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING
+    /// A render pipeline drawing premultiplied RGBA8 with source-over blending.
+    fn pipeline(
+        &mut self,
+        label: &str,
+        composite: bool,
+        buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+        msaa: u32,
+    ) -> wgpu::RenderPipeline {
+        let (module, bind_layout, vs, fs) = if composite {
+            (
+                &self.composite_module,
+                &self.composite_layout,
+                "vs_fullscreen",
+                "fs_composite",
+            )
+        } else {
+            (&self.fill_module, &self.fill_layout, "vs_main", "fs_main")
+        };
+        let layout = self
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(label),
+                bind_group_layouts: &[Some(bind_layout)],
+                immediate_size: 0,
+            });
+        self.pipelines_created += 1;
+        self.device
+            .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&layout),
+                vertex: wgpu::VertexState {
+                    module,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers,
+                },
+                primitive: wgpu::PrimitiveState::default(),
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState {
+                    count: msaa,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module,
+                    entry_point: Some(fs),
+                    compilation_options: Default::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: FORMAT,
+                        blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
     }
 
     fn fill_pipeline(&mut self, msaa: u32) -> &wgpu::RenderPipeline {
         if !self.fill_pipelines.contains_key(&msaa) {
-            let layout = self
-                .device
-                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("fill"),
-                    bind_group_layouts: &[Some(&self.fill_layout)],
-                    immediate_size: 0,
-                });
-            let p = self
-                .device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("fill"),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &self.fill_module,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &[Some(wgpu::VertexBufferLayout {
-                            array_stride: std::mem::size_of::<Vertex>() as u64,
-                            step_mode: wgpu::VertexStepMode::Vertex,
-                            attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Uint32],
-                        })],
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: None,
-                    multisample: wgpu::MultisampleState {
-                        count: msaa,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &self.fill_module,
-                        entry_point: Some("fs_main"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: FORMAT,
-                            blend: Some(Gpu::blend()),
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                });
-            self.pipelines_created += 1;
+            let vertex = wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Vertex>() as u64,
+                step_mode: wgpu::VertexStepMode::Vertex,
+                attributes: &wgpu::vertex_attr_array![0 => Float32x2, 1 => Uint32],
+            };
+            let p = self.pipeline("fill", false, &[Some(vertex)], msaa);
             self.fill_pipelines.insert(msaa, p);
         }
         &self.fill_pipelines[&msaa]
@@ -358,44 +375,7 @@ impl Gpu {
 
     fn composite_pipeline(&mut self, msaa: u32) -> &wgpu::RenderPipeline {
         if !self.composite_pipelines.contains_key(&msaa) {
-            let layout = self
-                .device
-                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("composite"),
-                    bind_group_layouts: &[Some(&self.composite_layout)],
-                    immediate_size: 0,
-                });
-            let p = self
-                .device
-                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some("composite"),
-                    layout: Some(&layout),
-                    vertex: wgpu::VertexState {
-                        module: &self.composite_module,
-                        entry_point: Some("vs_fullscreen"),
-                        compilation_options: Default::default(),
-                        buffers: &[],
-                    },
-                    primitive: wgpu::PrimitiveState::default(),
-                    depth_stencil: None,
-                    multisample: wgpu::MultisampleState {
-                        count: msaa,
-                        ..Default::default()
-                    },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &self.composite_module,
-                        entry_point: Some("fs_composite"),
-                        compilation_options: Default::default(),
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: FORMAT,
-                            blend: Some(Gpu::blend()),
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                });
-            self.pipelines_created += 1;
+            let p = self.pipeline("composite", true, &[], msaa);
             self.composite_pipelines.insert(msaa, p);
         }
         &self.composite_pipelines[&msaa]
