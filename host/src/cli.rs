@@ -155,8 +155,9 @@ pub struct RunArgs {
     /// Do not write each job's last frame to images/.
     #[arg(long)]
     pub no_images: bool,
-    /// Sample a monitor during every job: `cpu`, `mem`, `sys` or `heartbeat`, with a
-    /// frequency: `--monitor cpu=10hz` (repeatable). Samples go to `monitors/<name>.csv`.
+    /// Sample a monitor during every job: `cpu`, `mem`, `sys`, `heartbeat`, `gpu` (NVIDIA,
+    /// through NVML) or a monitor plugin by name (`pressure`), with a frequency:
+    /// `--monitor cpu=10hz` (repeatable). Samples go to `monitors/<name>.csv`.
     #[arg(long = "monitor", value_name = "NAME=FREQ", value_parser = crate::monitor::parse_spec)]
     #[serde(default)]
     pub monitors: Vec<crate::monitor::MonitorSpec>,
@@ -418,6 +419,9 @@ pub struct WorkerArgs {
     /// Only load the plugin and print what it provides.
     #[arg(long)]
     pub probe: bool,
+    /// Serve a monitor plugin's polls.
+    #[arg(long, conflicts_with = "probe")]
+    pub monitor: bool,
 }
 
 fn parse_knob(s: &str) -> Result<(String, String), String> {
@@ -518,6 +522,7 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Effects(args) => effects(&cli.plugins, &args),
         Commands::Stability(args) => stability(&cli.plugins, &args),
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
+        Commands::Worker(args) if args.monitor => crate::worker::monitor(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
     }
 }
@@ -1635,12 +1640,10 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         tess_budget_ms: args.tess_budget_ms,
         monitors: {
             let mut m = args.monitors.clone();
-            if args.monitor_table && !m.iter().any(|s| s.kind == crate::monitor::MonitorKind::Sys) {
-                m.push(crate::monitor::MonitorSpec {
-                    kind: crate::monitor::MonitorKind::Sys,
-                    hz: 1.0,
-                });
+            if args.monitor_table && !m.iter().any(|s| s.name == "sys") {
+                m.push(crate::monitor::MonitorSpec::builtin("sys", 1.0));
             }
+            crate::monitor::resolve(&mut m, &reg.plugins).map_err(anyhow::Error::msg)?;
             m
         },
         memory_limit,

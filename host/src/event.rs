@@ -34,6 +34,12 @@ pub enum Event<'a> {
         /// The row.
         row: &'a Row,
     },
+    /// A monitor stopped during a job (its plugin crashed, hung or failed); the run goes on
+    /// without it.
+    MonitorStopped {
+        /// Which monitor and why.
+        message: &'a str,
+    },
     /// A worker died or hung and will be replaced for the remaining jobs.
     WorkerLost {
         /// Renderer name.

@@ -8,10 +8,18 @@
 //! - `sys`: the machine's CPU split, % of all cores: user, nice, system, idle, iowait, irq,
 //!   softirq, steal
 //! - `heartbeat`: 1 on every tick (its deadline errors show the sampler's own jitter)
+//! - `gpu`: every NVIDIA GPU through NVML, loaded at run time: utilisation, memory used,
+//!   clocks, power, temperature
+//! - a monitor plugin by its name (`pressure`): polled in a worker process of its own
 //!
 //! Every sample records when it was due and how late it was; a sample later than one period
 //! counts as a missed deadline.
 
+use std::io::{BufRead, BufReader, Write};
+use std::os::fd::AsRawFd;
+use std::os::unix::process::CommandExt;
+use std::path::{Path, PathBuf};
+use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Barrier};
 use std::thread::JoinHandle;
@@ -19,55 +27,45 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-/// A monitor kind.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MonitorKind {
-    /// The worker's CPU use.
-    Cpu,
-    /// The worker's resident memory.
-    Mem,
-    /// The machine's CPU split.
-    Sys,
-    /// A tick.
-    Heartbeat,
+use crate::load::LoadedPlugin;
+
+/// The monitors built into the host.
+pub const BUILTIN: [&str; 5] = ["cpu", "mem", "sys", "heartbeat", "gpu"];
+
+/// A monitor at a frequency (`cpu=10hz`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MonitorSpec {
+    /// The monitor's name: one of [`BUILTIN`] or a monitor plugin's name.
+    pub name: String,
+    /// Samples per second.
+    pub hz: f64,
+    /// The plugin file of a monitor plugin (set by [`resolve`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plugin: Option<PathBuf>,
 }
 
-impl MonitorKind {
-    /// The monitor's name.
-    pub fn name(self) -> &'static str {
-        match self {
-            MonitorKind::Cpu => "cpu",
-            MonitorKind::Mem => "mem",
-            MonitorKind::Sys => "sys",
-            MonitorKind::Heartbeat => "heartbeat",
+impl MonitorSpec {
+    /// A built-in monitor at `hz`.
+    pub fn builtin(name: &str, hz: f64) -> MonitorSpec {
+        MonitorSpec {
+            name: name.to_string(),
+            hz,
+            plugin: None,
         }
     }
 }
 
-/// A monitor at a frequency (`cpu=10hz`).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MonitorSpec {
-    /// Which monitor.
-    pub kind: MonitorKind,
-    /// Samples per second.
-    pub hz: f64,
-}
-
-/// Parses `name=FREQ` (`cpu=10hz`, `mem=2`, `heartbeat=1000hz`).
+/// Parses `name=FREQ` (`cpu=10hz`, `mem=2`, `heartbeat=1000hz`, `pressure=10hz`). Whether a
+/// name exists is checked by [`resolve`], once plugins are known.
 pub fn parse_spec(s: &str) -> Result<MonitorSpec, String> {
     let (name, freq) = s.split_once('=').unwrap_or((s, "10hz"));
-    let kind = match name {
-        "cpu" => MonitorKind::Cpu,
-        "mem" => MonitorKind::Mem,
-        "sys" => MonitorKind::Sys,
-        "heartbeat" => MonitorKind::Heartbeat,
-        _ => {
-            return Err(format!(
-                "monitor `{name}` not found (known monitors: cpu, mem, sys, heartbeat)"
-            ))
-        }
-    };
+    if name.is_empty()
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(format!("`{name}` is not a monitor name"));
+    }
     let num = freq.trim().trim_end_matches("hz").trim_end_matches("Hz");
     let hz: f64 = num
         .parse()
@@ -75,7 +73,39 @@ pub fn parse_spec(s: &str) -> Result<MonitorSpec, String> {
     if !(hz > 0.0 && hz <= 10_000.0) {
         return Err(format!("{hz} Hz is outside 0 < f <= 10000"));
     }
-    Ok(MonitorSpec { kind, hz })
+    Ok(MonitorSpec::builtin(name, hz))
+}
+
+/// Gives each spec that is not built in the file of the monitor plugin of that name.
+pub fn resolve(specs: &mut [MonitorSpec], plugins: &[LoadedPlugin]) -> Result<(), String> {
+    for spec in specs.iter_mut() {
+        if BUILTIN.contains(&spec.name.as_str()) {
+            spec.plugin = None;
+            continue;
+        }
+        let found = plugins.iter().find(|p| {
+            p.monitor
+                .as_ref()
+                .is_some_and(|m| m.name.as_str() == spec.name)
+        });
+        match found {
+            Some(p) => spec.plugin = Some(p.path.clone()),
+            None => {
+                let mut known: Vec<String> = BUILTIN.iter().map(|s| s.to_string()).collect();
+                known.extend(
+                    plugins
+                        .iter()
+                        .filter_map(|p| p.monitor.as_ref().map(|m| m.name.to_string())),
+                );
+                return Err(format!(
+                    "monitor `{}` not found (known monitors: {})",
+                    spec.name,
+                    known.join(", ")
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// One sample.
@@ -104,6 +134,9 @@ pub struct MonitorSummary {
     pub cpu_max_pct: Option<f64>,
     /// Peak resident memory of the worker, bytes.
     pub rss_peak_bytes: Option<u64>,
+    /// Monitors that stopped during the job, and why.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub failures: Vec<String>,
 }
 
 fn proc_cpu_ticks(pid: u32) -> Option<u64> {
@@ -128,136 +161,501 @@ const SYS_CHANNELS: [&str; 8] = [
     "user", "nice", "system", "idle", "iowait", "irq", "softirq", "steal",
 ];
 
+/// Channel values of one sample.
+type Values = Vec<(String, f64)>;
+
+/// Something a monitor reads.
+trait Source: Send {
+    /// Forgets what the previous job left (rates are per job).
+    fn begin(&mut self) {}
+    /// One reading of the worker `pid` or of the machine; an error stops this monitor for the
+    /// rest of the run.
+    fn sample(&mut self, pid: u32) -> Result<Values, String>;
+}
+
+/// The worker's CPU use, % of one core.
+struct Cpu {
+    ticks_per_s: f64,
+    last: Option<(u64, Instant)>,
+}
+
+impl Source for Cpu {
+    fn begin(&mut self) {
+        self.last = None;
+    }
+
+    fn sample(&mut self, pid: u32) -> Result<Values, String> {
+        let mut values = Vec::new();
+        if let Some(t) = proc_cpu_ticks(pid) {
+            let at = Instant::now();
+            if let Some((t0, at0)) = self.last {
+                let wall = (at - at0).as_secs_f64();
+                if wall > 0.0 {
+                    let pct = t.saturating_sub(t0) as f64 / self.ticks_per_s / wall * 100.0;
+                    values.push(("cpu_pct".to_string(), pct));
+                }
+            }
+            self.last = Some((t, at));
+        }
+        Ok(values)
+    }
+}
+
+/// The worker's resident memory.
+struct Mem;
+
+impl Source for Mem {
+    fn sample(&mut self, pid: u32) -> Result<Values, String> {
+        Ok(crate::runner::resident_bytes(pid)
+            .map(|b| vec![("rss_bytes".to_string(), b as f64)])
+            .unwrap_or_default())
+    }
+}
+
+/// The machine's CPU split.
+struct Sys {
+    last: Option<Vec<u64>>,
+}
+
+impl Source for Sys {
+    fn begin(&mut self) {
+        self.last = None;
+    }
+
+    fn sample(&mut self, _pid: u32) -> Result<Values, String> {
+        let mut values = Vec::new();
+        if let Some(t) = system_times() {
+            if let Some(t0) = &self.last {
+                let d: Vec<f64> = t
+                    .iter()
+                    .zip(t0)
+                    .map(|(a, b)| a.saturating_sub(*b) as f64)
+                    .collect();
+                let total: f64 = d.iter().sum();
+                if total > 0.0 {
+                    for (name, v) in SYS_CHANNELS.iter().zip(d) {
+                        values.push((name.to_string(), v / total * 100.0));
+                    }
+                }
+            }
+            self.last = Some(t);
+        }
+        Ok(values)
+    }
+}
+
+/// A tick.
+struct Heartbeat;
+
+impl Source for Heartbeat {
+    fn sample(&mut self, _pid: u32) -> Result<Values, String> {
+        Ok(vec![("beat".to_string(), 1.0)])
+    }
+}
+
+/// NVIDIA GPUs through NVML, loaded at run time: utilisation, memory, clocks, power and
+/// temperature of every device (channels get a `gpu<i>_` prefix when there are several).
+struct Gpu {
+    nvml: nvml_wrapper::Nvml,
+    count: u32,
+}
+
+impl Gpu {
+    /// Loads `libnvidia-ml`; the error is the line the user sees.
+    fn open() -> Result<Gpu, String> {
+        use nvml_wrapper::error::NvmlError;
+        let nvml = nvml_wrapper::Nvml::init().map_err(|e| match e {
+            NvmlError::LibloadingError(_) => {
+                "no NVIDIA GPU monitor: libnvidia-ml not found".to_string()
+            }
+            e => format!("no NVIDIA GPU monitor: {e}"),
+        })?;
+        let count = nvml
+            .device_count()
+            .map_err(|e| format!("no NVIDIA GPU monitor: {e}"))?;
+        if count == 0 {
+            return Err("no NVIDIA GPU monitor: NVML sees no device".into());
+        }
+        Ok(Gpu { nvml, count })
+    }
+}
+
+impl Source for Gpu {
+    fn sample(&mut self, _pid: u32) -> Result<Values, String> {
+        use nvml_wrapper::enum_wrappers::device::{Clock, TemperatureSensor};
+        let mut values = Vec::new();
+        for i in 0..self.count {
+            let d = self.nvml.device_by_index(i).map_err(|e| e.to_string())?;
+            let prefix = if self.count > 1 {
+                format!("gpu{i}_")
+            } else {
+                String::new()
+            };
+            let mut push = |name: &str, v: Option<f64>| {
+                if let Some(v) = v {
+                    values.push((format!("{prefix}{name}"), v));
+                }
+            };
+            let util = d.utilization_rates().ok();
+            push("util_pct", util.as_ref().map(|u| u.gpu as f64));
+            push("mem_util_pct", util.as_ref().map(|u| u.memory as f64));
+            push(
+                "mem_used_bytes",
+                d.memory_info().ok().map(|m| m.used as f64),
+            );
+            push("sm_clock_mhz", d.clock_info(Clock::SM).ok().map(f64::from));
+            push(
+                "mem_clock_mhz",
+                d.clock_info(Clock::Memory).ok().map(f64::from),
+            );
+            push("power_w", d.power_usage().ok().map(|mw| mw as f64 / 1e3));
+            push(
+                "temp_c",
+                d.temperature(TemperatureSensor::Gpu).ok().map(f64::from),
+            );
+        }
+        Ok(values)
+    }
+}
+
+/// What a monitor plugin's worker (`host worker --monitor`) answers.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MonitorReply {
+    /// Loaded; these are its channels.
+    Ready {
+        /// Channel names.
+        channels: Vec<String>,
+    },
+    /// Could not load or construct the monitor.
+    Failed {
+        /// Why.
+        message: String,
+    },
+    /// One poll's values.
+    Samples {
+        /// Channel values.
+        values: Values,
+    },
+    /// The poll returned an error.
+    Error {
+        /// Why.
+        message: String,
+    },
+}
+
+/// How long a monitor plugin may take to answer one poll before it is stopped.
+const PLUGIN_POLL_LIMIT: Duration = Duration::from_secs(1);
+
+/// A monitor plugin, polled in a process of its own (`host worker --monitor`), so that a
+/// plugin that crashes or hangs costs its samples and nothing else.
+struct Plugin {
+    child: Child,
+    stdin: ChildStdin,
+    stdout: BufReader<ChildStdout>,
+    channels: Vec<String>,
+}
+
+impl Plugin {
+    fn spawn(file: &Path, stderr_log: &Path) -> Result<Plugin, String> {
+        let fail = |e: std::io::Error| format!("cannot start its worker: {e}");
+        let log = std::fs::File::options()
+            .create(true)
+            .append(true)
+            .open(stderr_log)
+            .map_err(fail)?;
+        let mut cmd = Command::new(std::env::current_exe().map_err(fail)?);
+        cmd.arg("worker")
+            .arg("--monitor")
+            .arg("--plugin-file")
+            .arg(file)
+            .stdin(Stdio::piped())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::from(log));
+        // SAFETY: only async-signal-safe calls between fork and exec.
+        unsafe {
+            cmd.pre_exec(|| {
+                libc::setpgid(0, 0);
+                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+                Ok(())
+            });
+        }
+        let mut child = cmd.spawn().map_err(fail)?;
+        let stdin = child.stdin.take().expect("piped stdin");
+        let stdout = BufReader::new(child.stdout.take().expect("piped stdout"));
+        let mut plugin = Plugin {
+            child,
+            stdin,
+            stdout,
+            channels: Vec::new(),
+        };
+        // Loading may take longer than a poll: allow 10 s.
+        match plugin.read(Duration::from_secs(10))? {
+            MonitorReply::Ready { channels } => plugin.channels = channels,
+            MonitorReply::Failed { message } => return Err(message),
+            other => return Err(format!("unexpected first answer: {other:?}")),
+        }
+        Ok(plugin)
+    }
+
+    /// Reads one answer, waiting at most `limit`; the worker is stopped on failure.
+    fn read(&mut self, limit: Duration) -> Result<MonitorReply, String> {
+        let mut pfd = libc::pollfd {
+            fd: self.stdout.get_ref().as_raw_fd(),
+            events: libc::POLLIN,
+            revents: 0,
+        };
+        // Answers are single lines, so nothing is left in the buffer between them.
+        if self.stdout.buffer().is_empty() {
+            // SAFETY: one valid pollfd for the duration of the call.
+            let n = unsafe { libc::poll(&mut pfd, 1, limit.as_millis() as libc::c_int) };
+            if n == 0 {
+                return Err(self.stop(&format!("did not answer within {} ms", limit.as_millis())));
+            }
+        }
+        let mut line = String::new();
+        match self.stdout.read_line(&mut line) {
+            Ok(0) | Err(_) => Err(self.stop("its worker died")),
+            Ok(_) => serde_json::from_str(&line)
+                .map_err(|_| self.stop(&format!("garbled answer: {}", line.trim()))),
+        }
+    }
+
+    /// Kills the worker; returns `why` with how it ended.
+    fn stop(&mut self, why: &str) -> String {
+        std::thread::sleep(Duration::from_millis(20));
+        let ended = match self.child.try_wait() {
+            Ok(Some(status)) => Some(crate::runner::status_from_exit(status)),
+            _ => None,
+        };
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+        match ended {
+            Some(status) => format!("{why} ({status})"),
+            None => why.to_string(),
+        }
+    }
+
+    fn poll(&mut self) -> Result<Values, String> {
+        if self.stdin.write_all(b"poll\n").is_err() || self.stdin.flush().is_err() {
+            return Err(self.stop("its worker died"));
+        }
+        match self.read(PLUGIN_POLL_LIMIT)? {
+            MonitorReply::Samples { values } => {
+                // Channel order as declared, so the CSV columns line up.
+                let mut ordered: Values = Vec::with_capacity(values.len());
+                for c in &self.channels {
+                    ordered.extend(values.iter().filter(|v| &v.0 == c).cloned());
+                }
+                ordered.extend(values.into_iter().filter(|v| !self.channels.contains(&v.0)));
+                Ok(ordered)
+            }
+            MonitorReply::Error { message } => Err(self.stop(&format!("poll failed: {message}"))),
+            other => Err(self.stop(&format!("unexpected answer: {other:?}"))),
+        }
+    }
+}
+
+impl Source for Plugin {
+    fn begin(&mut self) {
+        // Rates are measured from the previous poll: take one now, so the first sample of a
+        // job does not span the gap since the last job. Its failure shows in the next poll.
+        let _ = self.poll();
+    }
+
+    fn sample(&mut self, _pid: u32) -> Result<Values, String> {
+        self.poll()
+    }
+}
+
+impl Drop for Plugin {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
 struct State {
-    spec: MonitorSpec,
+    name: String,
+    /// `monitor `name``, with the plugin file for a plugin.
+    label: String,
+    hz: f64,
     next: u64,
-    last_ticks: Option<(u64, Instant)>,
-    last_sys: Option<Vec<u64>>,
+    source: Option<Box<dyn Source>>,
+}
+
+/// The run's monitors, opened once (a monitor plugin's worker and NVML are started here) and
+/// sampled during every job.
+pub struct MonitorSet {
+    states: Vec<State>,
+}
+
+impl MonitorSet {
+    /// Opens the monitors of `specs` (resolved by [`resolve`]). A monitor that cannot start is
+    /// left out; the returned lines say why, one per monitor.
+    pub fn open(specs: &[MonitorSpec], log_dir: &Path) -> (MonitorSet, Vec<String>) {
+        // SAFETY: sysconf has no preconditions.
+        let ticks_per_s = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
+        let mut notes = Vec::new();
+        let mut states = Vec::new();
+        for spec in specs {
+            let source: Result<Box<dyn Source>, String> = match (spec.name.as_str(), &spec.plugin) {
+                ("cpu", None) => Ok(Box::new(Cpu {
+                    ticks_per_s,
+                    last: None,
+                })),
+                ("mem", None) => Ok(Box::new(Mem)),
+                ("sys", None) => Ok(Box::new(Sys { last: None })),
+                ("heartbeat", None) => Ok(Box::new(Heartbeat)),
+                ("gpu", None) => Gpu::open().map(|g| Box::new(g) as Box<dyn Source>),
+                (_, Some(file)) => {
+                    let log = log_dir.join(format!("monitor-{}.stderr.log", spec.name));
+                    Plugin::spawn(file, &log)
+                        .map(|p| Box::new(p) as Box<dyn Source>)
+                        .map_err(|e| {
+                            format!("monitor `{}` ({}) left out: {e}", spec.name, file.display())
+                        })
+                }
+                (name, None) => Err(format!("monitor `{name}` not found")),
+            };
+            match source {
+                Ok(source) => states.push(State {
+                    name: spec.name.clone(),
+                    label: match &spec.plugin {
+                        Some(f) => format!("monitor `{}` ({})", spec.name, f.display()),
+                        None => format!("monitor `{}`", spec.name),
+                    },
+                    hz: spec.hz,
+                    next: 0,
+                    source: Some(source),
+                }),
+                Err(e) => notes.push(e),
+            }
+        }
+        (MonitorSet { states }, notes)
+    }
+
+    /// Whether no monitor is left.
+    pub fn is_empty(&self) -> bool {
+        self.states.iter().all(|s| s.source.is_none())
+    }
+
+    /// Starts sampling `pid`; returns after both sides passed the barrier.
+    pub fn start(mut self, pid: u32) -> Running {
+        let stop = Arc::new(AtomicBool::new(false));
+        let barrier = Arc::new(Barrier::new(2));
+        let (flag, gate) = (stop.clone(), barrier.clone());
+        for s in self.states.iter_mut() {
+            s.next = 0;
+            if let Some(src) = s.source.as_mut() {
+                src.begin();
+            }
+        }
+        let handle = std::thread::spawn(move || {
+            let mut samples = Vec::new();
+            let mut failures = Vec::new();
+            let mut missed = 0usize;
+            gate.wait();
+            let start = Instant::now();
+            let due = |s: &State| Duration::from_secs_f64(s.next as f64 / s.hz);
+            while !flag.load(Ordering::Relaxed) {
+                let Some(wake) = self
+                    .states
+                    .iter()
+                    .filter(|s| s.source.is_some())
+                    .map(due)
+                    .min()
+                else {
+                    break;
+                };
+                let now = start.elapsed();
+                if wake > now {
+                    std::thread::sleep((wake - now).min(Duration::from_millis(20)));
+                    continue;
+                }
+                for s in self.states.iter_mut() {
+                    let d = due(s);
+                    let now = start.elapsed();
+                    let Some(source) = s.source.as_mut() else {
+                        continue;
+                    };
+                    if d > now {
+                        continue;
+                    }
+                    let period = 1.0 / s.hz;
+                    let late = (now - d).as_secs_f64();
+                    if late > period {
+                        // Skip the ticks that are already past; each one is a missed deadline.
+                        let behind = (late / period) as u64;
+                        missed += behind as usize;
+                        s.next += behind;
+                    }
+                    match source.sample(pid) {
+                        Ok(values) if !values.is_empty() => samples.push(MonitorSample {
+                            monitor: s.name.clone(),
+                            due_ms: (s.next as f64 / s.hz) * 1e3,
+                            late_ms: (start.elapsed().as_secs_f64() - s.next as f64 / s.hz)
+                                .max(0.0)
+                                * 1e3,
+                            values,
+                        }),
+                        Ok(_) => {}
+                        Err(e) => {
+                            failures.push(format!("{} stopped: {e}", s.label));
+                            s.source = None;
+                        }
+                    }
+                    s.next += 1;
+                }
+            }
+            (self, samples, missed, failures)
+        });
+        barrier.wait();
+        Running { stop, handle }
+    }
 }
 
 /// Monitors running on their own thread.
 pub struct Running {
     stop: Arc<AtomicBool>,
-    handle: JoinHandle<(Vec<MonitorSample>, usize)>,
+    handle: JoinHandle<(MonitorSet, Vec<MonitorSample>, usize, Vec<String>)>,
 }
 
-/// Starts sampling `pid`; returns after both sides passed the barrier.
-pub fn start(pid: u32, specs: &[MonitorSpec]) -> Running {
-    let stop = Arc::new(AtomicBool::new(false));
-    let barrier = Arc::new(Barrier::new(2));
-    let (flag, gate) = (stop.clone(), barrier.clone());
-    let specs = specs.to_vec();
-    let handle = std::thread::spawn(move || {
-        // SAFETY: sysconf has no preconditions.
-        let hz_ticks = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
-        let mut states: Vec<State> = specs
-            .iter()
-            .map(|&spec| State {
-                spec,
-                next: 0,
-                last_ticks: None,
-                last_sys: None,
-            })
-            .collect();
-        let mut samples = Vec::new();
-        let mut missed = 0usize;
-        gate.wait();
-        let start = Instant::now();
-        while !flag.load(Ordering::Relaxed) {
-            let due = |s: &State| Duration::from_secs_f64(s.next as f64 / s.spec.hz);
-            let Some(wake) = states.iter().map(due).min() else {
-                break;
-            };
-            let now = start.elapsed();
-            if wake > now {
-                std::thread::sleep((wake - now).min(Duration::from_millis(20)));
-                continue;
-            }
-            for s in states.iter_mut() {
-                let d = due(s);
-                let now = start.elapsed();
-                if d > now {
-                    continue;
-                }
-                let period = 1.0 / s.spec.hz;
-                let late = (now - d).as_secs_f64();
-                if late > period {
-                    // Skip the ticks that are already past; each one is a missed deadline.
-                    let behind = (late / period) as u64;
-                    missed += behind as usize;
-                    s.next += behind;
-                }
-                let mut values = Vec::new();
-                match s.spec.kind {
-                    MonitorKind::Cpu => {
-                        if let Some(t) = proc_cpu_ticks(pid) {
-                            let at = Instant::now();
-                            if let Some((t0, at0)) = s.last_ticks {
-                                let wall = (at - at0).as_secs_f64();
-                                if wall > 0.0 {
-                                    values.push((
-                                        "cpu_pct".to_string(),
-                                        (t - t0) as f64 / hz_ticks / wall * 100.0,
-                                    ));
-                                }
-                            }
-                            s.last_ticks = Some((t, at));
-                        }
-                    }
-                    MonitorKind::Mem => {
-                        if let Some(b) = crate::runner::resident_bytes(pid) {
-                            values.push(("rss_bytes".to_string(), b as f64));
-                        }
-                    }
-                    MonitorKind::Sys => {
-                        if let Some(t) = system_times() {
-                            if let Some(t0) = &s.last_sys {
-                                let d: Vec<f64> = t
-                                    .iter()
-                                    .zip(t0)
-                                    .map(|(a, b)| a.saturating_sub(*b) as f64)
-                                    .collect();
-                                let total: f64 = d.iter().sum();
-                                if total > 0.0 {
-                                    for (name, v) in SYS_CHANNELS.iter().zip(d) {
-                                        values.push((name.to_string(), v / total * 100.0));
-                                    }
-                                }
-                            }
-                            s.last_sys = Some(t);
-                        }
-                    }
-                    MonitorKind::Heartbeat => values.push(("beat".to_string(), 1.0)),
-                }
-                if !values.is_empty() {
-                    samples.push(MonitorSample {
-                        monitor: s.spec.kind.name().to_string(),
-                        due_ms: (s.next as f64 / s.spec.hz) * 1e3,
-                        late_ms: (start.elapsed().as_secs_f64() - s.next as f64 / s.spec.hz)
-                            .max(0.0)
-                            * 1e3,
-                        values,
-                    });
-                }
-                s.next += 1;
-            }
-        }
-        (samples, missed)
-    });
-    barrier.wait();
-    Running { stop, handle }
+/// What the monitors saw during one job.
+pub struct Stopped {
+    /// The monitors, for the next job.
+    pub set: MonitorSet,
+    /// Samples in the order taken.
+    pub samples: Vec<MonitorSample>,
+    /// Samples taken more than one period late, or skipped because of that.
+    pub missed: usize,
+    /// Monitors that stopped during the job, and why.
+    pub failures: Vec<String>,
 }
 
 impl Running {
-    /// Stops sampling; returns the samples and the missed-deadline count.
-    pub fn stop(self) -> (Vec<MonitorSample>, usize) {
+    /// Stops sampling.
+    pub fn stop(self) -> Stopped {
         self.stop.store(true, Ordering::Relaxed);
-        self.handle.join().unwrap_or_default()
+        match self.handle.join() {
+            Ok((set, samples, missed, failures)) => Stopped {
+                set,
+                samples,
+                missed,
+                failures,
+            },
+            Err(_) => Stopped {
+                set: MonitorSet { states: Vec::new() },
+                samples: Vec::new(),
+                missed: 0,
+                failures: vec!["the monitor thread panicked; monitors are off".into()],
+            },
+        }
     }
 }
 
 /// Summarises one job's samples.
-pub fn summarize(samples: &[MonitorSample], missed: usize) -> MonitorSummary {
+pub fn summarize(samples: &[MonitorSample], missed: usize, failures: &[String]) -> MonitorSummary {
     let chan = |m: &str, c: &str| -> Vec<f64> {
         samples
             .iter()
@@ -273,6 +671,7 @@ pub fn summarize(samples: &[MonitorSample], missed: usize) -> MonitorSummary {
         cpu_mean_pct: (!cpu.is_empty()).then(|| cpu.iter().sum::<f64>() / cpu.len() as f64),
         cpu_max_pct: cpu.iter().copied().reduce(f64::max),
         rss_peak_bytes: rss.iter().copied().reduce(f64::max).map(|v| v as u64),
+        failures: failures.to_vec(),
     }
 }
 
@@ -284,37 +683,55 @@ mod tests {
     fn specs_parse_with_frequencies() {
         assert_eq!(
             parse_spec("cpu=10hz").unwrap(),
-            MonitorSpec {
-                kind: MonitorKind::Cpu,
-                hz: 10.0
-            }
+            MonitorSpec::builtin("cpu", 10.0)
         );
         assert_eq!(parse_spec("heartbeat=1000").unwrap().hz, 1000.0);
-        assert!(parse_spec("gpu=1hz")
-            .unwrap_err()
-            .contains("known monitors"));
         assert!(parse_spec("cpu=0hz").is_err());
+        assert!(parse_spec("a b=1hz").is_err());
+        let mut specs = vec![parse_spec("nope=1hz").unwrap()];
+        let err = resolve(&mut specs, &[]).unwrap_err();
+        assert!(
+            err.contains("monitor `nope` not found (known monitors: cpu, mem, sys, heartbeat, gpu"),
+            "{err}"
+        );
     }
 
     #[test]
     fn samples_this_process() {
-        let run = start(
-            std::process::id(),
+        let (set, notes) = MonitorSet::open(
             &[
-                MonitorSpec {
-                    kind: MonitorKind::Heartbeat,
-                    hz: 200.0,
-                },
-                MonitorSpec {
-                    kind: MonitorKind::Mem,
-                    hz: 50.0,
-                },
+                MonitorSpec::builtin("heartbeat", 200.0),
+                MonitorSpec::builtin("mem", 50.0),
             ],
+            Path::new("/nonexistent"),
         );
-        std::thread::sleep(Duration::from_millis(200));
-        let (samples, missed) = run.stop();
-        let s = summarize(&samples, missed);
-        assert!(s.samples > 5, "{s:?}");
-        assert!(s.rss_peak_bytes.unwrap() > 0);
+        assert!(notes.is_empty(), "{notes:?}");
+        let mut set = set;
+        // The same set serves job after job.
+        for _ in 0..2 {
+            let run = set.start(std::process::id());
+            std::thread::sleep(Duration::from_millis(200));
+            let stopped = run.stop();
+            let s = summarize(&stopped.samples, stopped.missed, &stopped.failures);
+            assert!(s.samples > 5, "{s:?}");
+            assert!(s.rss_peak_bytes.unwrap() > 0);
+            assert!(s.failures.is_empty());
+            set = stopped.set;
+        }
+    }
+
+    #[test]
+    fn gpu_without_nvml_is_one_line() {
+        // On a machine with an NVIDIA driver this opens; elsewhere it is a single clear line.
+        let (set, notes) = MonitorSet::open(
+            &[MonitorSpec::builtin("gpu", 10.0)],
+            Path::new("/nonexistent"),
+        );
+        if set.is_empty() {
+            assert_eq!(notes.len(), 1);
+            assert!(notes[0].starts_with("no NVIDIA GPU monitor: "), "{notes:?}");
+        } else {
+            assert!(notes.is_empty());
+        }
     }
 }

@@ -111,7 +111,8 @@ impl RunInfo {
 /// (flushed before the next job starts), `summary.csv` at the end.
 pub struct FileReporter {
     run_dir: PathBuf,
-    monitors: BTreeMap<String, csv::Writer<File>>,
+    /// Per monitor: its CSV and the channel columns of its header.
+    monitors: BTreeMap<String, (csv::Writer<File>, Vec<String>)>,
     jsonl: BufWriter<File>,
     frames: csv::Writer<File>,
     /// The first write error, if any: reported once at the end.
@@ -182,23 +183,33 @@ impl FileReporter {
                 let dir = self.run_dir.join("monitors");
                 std::fs::create_dir_all(&dir)?;
                 let path = dir.join(format!("{}.csv", s.monitor));
-                let fresh = !path.exists();
+                // A resumed run appends under the header it already has.
+                let existing = std::fs::read_to_string(&path).ok().and_then(|t| {
+                    t.lines()
+                        .next()
+                        .map(|h| h.split(',').skip(5).map(str::to_string).collect::<Vec<_>>())
+                });
                 let file = File::options().create(true).append(true).open(&path)?;
                 let mut w = csv::WriterBuilder::new().flexible(true).from_writer(file);
-                if fresh {
-                    let mut header = vec![
-                        "job".to_string(),
-                        "plugin".into(),
-                        "scene".into(),
-                        "due_ms".into(),
-                        "late_ms".into(),
-                    ];
-                    header.extend(s.values.iter().map(|v| v.0.clone()));
-                    w.write_record(&header)?;
-                }
-                self.monitors.insert(s.monitor.clone(), w);
+                let channels = match existing {
+                    Some(c) => c,
+                    None => {
+                        let channels: Vec<String> = s.values.iter().map(|v| v.0.clone()).collect();
+                        let mut header = vec![
+                            "job".to_string(),
+                            "plugin".into(),
+                            "scene".into(),
+                            "due_ms".into(),
+                            "late_ms".into(),
+                        ];
+                        header.extend(channels.iter().cloned());
+                        w.write_record(&header)?;
+                        channels
+                    }
+                };
+                self.monitors.insert(s.monitor.clone(), (w, channels));
             }
-            let w = self.monitors.get_mut(&s.monitor).expect("inserted above");
+            let (w, channels) = self.monitors.get_mut(&s.monitor).expect("inserted above");
             let mut rec = vec![
                 row.label.job.0.to_string(),
                 row.label.plugin.clone(),
@@ -206,10 +217,17 @@ impl FileReporter {
                 format!("{:.3}", s.due_ms),
                 format!("{:.3}", s.late_ms),
             ];
-            rec.extend(s.values.iter().map(|v| format!("{:.3}", v.1)));
+            // Each value under its own column; a channel missing from a sample stays empty.
+            rec.extend(channels.iter().map(|c| {
+                s.values
+                    .iter()
+                    .find(|v| &v.0 == c)
+                    .map(|v| format!("{:.3}", v.1))
+                    .unwrap_or_default()
+            }));
             w.write_record(&rec)?;
         }
-        for w in self.monitors.values_mut() {
+        for (w, _) in self.monitors.values_mut() {
             w.flush()?;
         }
         Ok(())
@@ -1236,6 +1254,9 @@ impl Reporter for TerminalReporter {
                             .extend(samples.iter().filter(|s| s.monitor == "sys").cloned());
                     }
                 }
+            }
+            Event::MonitorStopped { message } => {
+                self.bar.suspend(|| eprintln!("host: {message}"));
             }
             Event::WorkerLost { plugin, reason } => {
                 self.bar

@@ -230,8 +230,10 @@ pub struct Runner<'a> {
     scene_files: HashMap<usize, PathBuf>,
     workers: HashMap<usize, Worker>,
     references: crate::reference::References,
-    /// Samples of the last job's monitors, and its missed deadlines.
-    last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize)>,
+    /// The run's monitors, between jobs.
+    monitors: Option<crate::monitor::MonitorSet>,
+    /// What the monitors saw during the last job: samples, missed deadlines, failures.
+    last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize, Vec<String>)>,
 }
 
 impl<'a> Runner<'a> {
@@ -242,6 +244,16 @@ impl<'a> Runner<'a> {
         options: RunOptions,
     ) -> std::io::Result<Self> {
         std::fs::create_dir_all(options.run_dir.join("workers"))?;
+        let monitors = (!options.monitors.is_empty()).then(|| {
+            let (set, notes) = crate::monitor::MonitorSet::open(
+                &options.monitors,
+                &options.run_dir.join("workers"),
+            );
+            for note in notes {
+                eprintln!("host: {note}");
+            }
+            set
+        });
         if options.save_images {
             std::fs::create_dir_all(options.run_dir.join("images"))?;
         }
@@ -255,6 +267,7 @@ impl<'a> Runner<'a> {
                 &options.scene_options,
                 Some(options.run_dir.join("references")),
             ),
+            monitors: monitors.filter(|m| !m.is_empty()),
             last_monitor: None,
             options,
         })
@@ -377,12 +390,11 @@ impl<'a> Runner<'a> {
         let worker = self.worker(job.plugin)?;
         let pid = worker.child.id();
         // Monitors start together with the job (a barrier inside `start`).
-        let monitors = (!self.options.monitors.is_empty())
-            .then(|| crate::monitor::start(pid, &self.options.monitors));
+        let monitors = self.monitors.take().map(|m| m.start(pid));
         let worker = self.workers.get_mut(&job.plugin).expect("worker present");
         if worker.send(&request).is_err() {
             if let Some(m) = monitors {
-                self.last_monitor = Some(m.stop());
+                self.stop_monitors(m);
             }
             let w = self.workers.remove(&job.plugin).expect("worker present");
             return Err(self.died(w.reap(), Some(Stage::Load), &log, log_start));
@@ -431,9 +443,16 @@ impl<'a> Runner<'a> {
             }
         };
         if let Some(m) = monitors {
-            self.last_monitor = Some(m.stop());
+            self.stop_monitors(m);
         }
         result
+    }
+
+    /// Stops the job's monitors, keeps them for the next job and their samples for the row.
+    fn stop_monitors(&mut self, running: crate::monitor::Running) {
+        let stopped = running.stop();
+        self.monitors = Some(stopped.set).filter(|m| !m.is_empty());
+        self.last_monitor = Some((stopped.samples, stopped.missed, stopped.failures));
     }
 
     /// A dead worker's status, refined by what it printed on stderr during the job.
@@ -552,8 +571,11 @@ impl<'a> Runner<'a> {
                 row.parse_ns = Some(s.parse_ns);
                 row.lower_ns = Some(s.lower_ns);
             }
-            if let Some((samples, missed)) = self.last_monitor.take() {
-                row.monitor = Some(crate::monitor::summarize(&samples, missed));
+            if let Some((samples, missed, failures)) = self.last_monitor.take() {
+                for f in &failures {
+                    reporter.event(&Event::MonitorStopped { message: f });
+                }
+                row.monitor = Some(crate::monitor::summarize(&samples, missed, &failures));
                 reporter.event(&Event::Monitored {
                     row: &row,
                     samples: &samples,

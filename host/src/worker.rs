@@ -53,6 +53,56 @@ pub fn probe(plugin_file: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Entry point of `host worker --monitor`: loads a monitor plugin, answers each `poll` line on
+/// stdin with one [`MonitorReply`](crate::monitor::MonitorReply) line, exits at end of input.
+pub fn monitor(plugin_file: &Path) -> anyhow::Result<()> {
+    use crate::monitor::MonitorReply;
+    let mut channel = BufWriter::new(take_protocol_channel()?);
+    let mut send = |reply: &MonitorReply| -> std::io::Result<()> {
+        serde_json::to_writer(&mut channel, reply)?;
+        channel.write_all(b"\n")?;
+        channel.flush()
+    };
+    let opened = load::open_module(plugin_file)
+        .map_err(|e| e.to_string())
+        .and_then(|module| {
+            let factory = module
+                .new_monitor()
+                .ok_or_else(|| "the plugin provides no monitor".to_string())?;
+            let m = factory().into_result().map_err(|e| e.message.to_string())?;
+            let info = m.info().into_result().map_err(|e| e.message.to_string())?;
+            Ok((m, info))
+        });
+    let (mut m, info) = match opened {
+        Ok(v) => v,
+        Err(message) => {
+            send(&MonitorReply::Failed { message })?;
+            return Ok(());
+        }
+    };
+    send(&MonitorReply::Ready {
+        channels: info.channels.iter().map(|c| c.to_string()).collect(),
+    })?;
+    for line in std::io::stdin().lock().lines() {
+        if line?.trim() != "poll" {
+            continue;
+        }
+        let reply = match m.poll().into_result() {
+            Ok(samples) => MonitorReply::Samples {
+                values: samples
+                    .into_iter()
+                    .map(|s| (s.channel.to_string(), s.value))
+                    .collect(),
+            },
+            Err(e) => MonitorReply::Error {
+                message: e.message.to_string(),
+            },
+        };
+        send(&reply)?;
+    }
+    Ok(())
+}
+
 /// Entry point of `host worker`.
 pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
     let mut channel = Channel(BufWriter::new(take_protocol_channel()?));

@@ -148,3 +148,164 @@ fn monitor_table_prints_the_cpu_split_per_second() {
     let mut r = csv::Reader::from_path(only_run_dir(out.path()).join("monitors/sys.csv")).unwrap();
     assert!(r.headers().unwrap().iter().any(|h| h == "iowait"));
 }
+
+/// `host run` of the faulty renderer on `scenes` with `--monitor` specs and extra environment.
+fn run_monitored(
+    scenes: &std::path::Path,
+    out: &std::path::Path,
+    monitors: &[&str],
+    env: &[(&str, &str)],
+) -> std::process::Output {
+    crate::support::ensure_plugins();
+    let faulty = plugin_file("vgpu_fixture_faulty");
+    let mut cmd = std::process::Command::new(crate::support::host_bin());
+    cmd.current_dir(crate::support::root())
+        .env_remove("VGPU_PLUGIN_PATH")
+        .args([
+            "run",
+            "--plugin",
+            faulty.to_str().unwrap(),
+            "--suite",
+            "render",
+        ])
+        .args(["--assets", scenes.to_str().unwrap(), "--frames", "1"])
+        .args([
+            "--dry",
+            "0",
+            "--warmup",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+    for m in monitors {
+        cmd.args(["--monitor", m]);
+    }
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("run host")
+}
+
+#[test]
+fn the_bundled_pressure_monitor_plugin_is_sampled_during_jobs() {
+    let scenes = crate::support::scene_dir(&[], &[("sleep1s@render.svg", SQUARE)]);
+    let out = tempfile::tempdir().unwrap();
+    let o = run_monitored(scenes.path(), out.path(), &["pressure=20hz"], &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = only_run_dir(out.path());
+    let mut r = csv::Reader::from_path(dir.join("monitors/pressure.csv")).unwrap();
+    let headers = r.headers().unwrap().clone();
+    assert!(headers.iter().any(|h| h == "load1"), "{headers:?}");
+    let col = headers.iter().position(|h| h == "load1").unwrap();
+    let records: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    // About 2 s at 20 Hz; the load average is a real, non-negative number in every sample.
+    assert!(records.len() >= 20, "{} samples", records.len());
+    for rec in &records {
+        let load: f64 = rec[col].parse().unwrap();
+        assert!(load >= 0.0);
+    }
+    // With PSI, the stall shares are percentages.
+    if let Some(c) = headers.iter().position(|h| h == "cpu_some_pct") {
+        for rec in &records {
+            let v: f64 = rec[c].parse().unwrap();
+            assert!((0.0..=100.0).contains(&v), "{v}");
+        }
+    }
+}
+
+#[test]
+fn a_monitor_plugin_is_polled_at_its_frequency_in_its_own_process() {
+    let scenes = crate::support::scene_dir(&[], &[("sleep1s@render.svg", SQUARE)]);
+    let out = tempfile::tempdir().unwrap();
+    let o = run_monitored(scenes.path(), out.path(), &["faulty=50hz"], &[]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let dir = only_run_dir(out.path());
+    let mut r = csv::Reader::from_path(dir.join("monitors/faulty.csv")).unwrap();
+    let polls: Vec<f64> = r
+        .records()
+        .map(|rec| rec.unwrap()[5].parse().unwrap())
+        .collect();
+    // A ~2 s job at 50 Hz, counted by the plugin itself: the count rises by one per poll
+    // (the first poll of a job is a discarded baseline).
+    assert!(polls.len() >= 80, "{} samples", polls.len());
+    assert!(polls.windows(2).all(|w| w[1] == w[0] + 1.0), "{polls:?}");
+    let rows = rows(&dir);
+    assert_eq!(rows[0]["status"], "ok");
+    assert!(rows[0]["monitor"].get("failures").is_none());
+}
+
+#[test]
+fn a_monitor_plugin_that_crashes_or_hangs_costs_its_samples_and_nothing_else() {
+    for (fault, cause) in [
+        ("segfault@5", "its worker died (crashed: SIGSEGV)"),
+        ("hang@5", "did not answer within 1000 ms"),
+        ("error@5", "poll failed: deliberate error in poll"),
+        ("panic@5", "poll failed: "),
+    ] {
+        let scenes = crate::support::scene_dir(
+            &[],
+            &[("sleep1s@render.svg", SQUARE), ("plain.svg", SQUARE)],
+        );
+        let out = tempfile::tempdir().unwrap();
+        let o = run_monitored(
+            scenes.path(),
+            out.path(),
+            &["faulty=50hz", "heartbeat=50hz"],
+            &[("VGPU_FAULTY_MONITOR", fault)],
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{fault}: {stderr}");
+        let lines: Vec<&str> = stderr
+            .lines()
+            .filter(|l| {
+                l.contains("monitor `faulty` (")
+                    && l.contains("libvgpu_fixture_faulty.so) stopped: ")
+            })
+            .collect();
+        assert_eq!(lines.len(), 1, "{fault}: one line: {stderr}");
+        assert!(lines[0].contains(cause), "{fault}: {}", lines[0]);
+        let dir = only_run_dir(out.path());
+        let rows = rows(&dir);
+        // Both jobs ran; the row of the job it stopped in records why.
+        assert_eq!(rows.len(), 2, "{fault}");
+        assert!(
+            rows.iter().all(|r| r["status"] == "ok"),
+            "{fault}: {rows:?}"
+        );
+        let failures: Vec<&serde_json::Value> = rows
+            .iter()
+            .filter_map(|r| r["monitor"].get("failures"))
+            .collect();
+        assert_eq!(failures.len(), 1, "{fault}");
+        assert!(failures[0][0].as_str().unwrap().contains(cause));
+        // The other monitor kept sampling in both jobs.
+        let mut r = csv::Reader::from_path(dir.join("monitors/heartbeat.csv")).unwrap();
+        let jobs: std::collections::BTreeSet<String> =
+            r.records().map(|rec| rec.unwrap()[0].to_string()).collect();
+        assert_eq!(jobs.len(), 2, "{fault}");
+    }
+}
+
+#[test]
+fn gpu_monitor_without_nvml_says_so_in_one_line() {
+    let scenes = crate::support::scene_dir(&[], &[("plain.svg", SQUARE)]);
+    let out = tempfile::tempdir().unwrap();
+    let o = run_monitored(scenes.path(), out.path(), &["gpu=10hz", "mem=10hz"], &[]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let has_nvml = std::path::Path::new("/proc/driver/nvidia").exists();
+    if has_nvml {
+        eprintln!("an NVIDIA driver is present: the gpu monitor's samples are checked instead");
+        let dir = only_run_dir(out.path());
+        assert!(dir.join("monitors/gpu.csv").exists());
+    } else {
+        let lines: Vec<&str> = stderr
+            .lines()
+            .filter(|l| l.contains("GPU monitor"))
+            .collect();
+        assert_eq!(
+            lines,
+            ["host: no NVIDIA GPU monitor: libnvidia-ml not found"]
+        );
+    }
+}
