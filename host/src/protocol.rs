@@ -47,6 +47,9 @@ impl Default for SampleCounts {
 /// One render job as the worker sees it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RenderJob {
+    /// The renderer's name (for trace ranges that begin before `info` can be asked).
+    #[serde(default)]
+    pub plugin: String,
     /// The job's id.
     pub job: JobId,
     /// The lowered scene, serialized (bincode) by the runner.
@@ -68,6 +71,9 @@ pub struct RenderJob {
 /// One tessellation job as the worker sees it.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct TessJob {
+    /// The tessellator's name (for trace ranges).
+    #[serde(default)]
+    pub plugin: String,
     /// The job's id.
     pub job: JobId,
     /// The lowered scene, serialized (bincode) by the runner.

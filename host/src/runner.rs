@@ -363,6 +363,7 @@ impl<'a> Runner<'a> {
                     let _ = std::fs::create_dir_all(parent);
                 }
                 Request::Render(RenderJob {
+                    plugin: job.label.plugin.clone(),
                     job: job.label.job,
                     scene_file,
                     width: job.label.width,
@@ -374,6 +375,7 @@ impl<'a> Runner<'a> {
                 })
             }
             JobKind::Tessellate { measure_error } => Request::Tessellate(TessJob {
+                plugin: job.label.plugin.clone(),
                 job: job.label.job,
                 scene_file,
                 knobs: job.knobs.clone(),

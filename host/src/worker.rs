@@ -196,7 +196,7 @@ pub fn render_job(
     stage(Stage::Init);
     let scene_name = scene.file_name.to_string();
     let span = |plugin: &str, what: &str| trace::range(&format!("{plugin}/{scene_name}/{what}"));
-    let init_range = span("renderer", "init");
+    let init_range = span(&job.plugin, "init");
     let t = Instant::now();
     let mut r: RendererBox = load::new_renderer(module)
         .map_err(|e| Failure {
@@ -324,6 +324,8 @@ pub fn tessellate_job(module: PluginModuleRef, job: &TessJob) -> Result<TessSamp
         kind: FailureKind::Error,
         message: m,
     })?;
+    let span = |what: &str| trace::range(&format!("{}/{}/{what}", job.plugin, scene.file_name));
+    let init_range = span("init");
     let t = Instant::now();
     let mut tess = load::new_tessellator(module)
         .map_err(|e| Failure {
@@ -333,25 +335,30 @@ pub fn tessellate_job(module: PluginModuleRef, job: &TessJob) -> Result<TessSamp
         })?
         .ok_or_else(|| invalid(Stage::Init, "plugin has no tessellator".into()))?;
     let create_ns = nanos(t);
+    drop(init_range);
     let knobs = RSlice::from_slice(&job.knobs);
     let started = Instant::now();
     let budget = std::time::Duration::from_millis(job.budget_ms);
+    let g = span("tessellate (cold)");
     let t = Instant::now();
     let mut last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
     let cold_ns = nanos(t);
+    drop(g);
     for _ in 0..job.warmup {
         if started.elapsed() > budget / 4 {
             break;
         }
+        let _g = span("tessellate (warm-up)");
         last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
     }
     let mut times_ns = Vec::with_capacity(job.samples);
-    let name = format!("tessellator/{}/tessellate", scene.file_name);
+    let sample_mark = format!("{}/{}/sample", job.plugin, scene.file_name);
     for i in 0..job.samples {
         if i >= 3 && started.elapsed() > budget {
             break;
         }
-        let _g = trace::range(&name);
+        trace::mark(&format!("{sample_mark} {i}"));
+        let _g = span("tessellate");
         let t = Instant::now();
         let out = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
         times_ns.push(nanos(t));

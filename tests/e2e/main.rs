@@ -8,6 +8,7 @@ mod faults;
 mod gpu;
 mod list;
 mod monitors;
+mod nvtx;
 mod overhead;
 mod run;
 mod stability;

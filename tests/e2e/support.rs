@@ -34,6 +34,8 @@ pub fn ensure_plugins() {
             "libvgpu_lyon.so",
             "libvgpu_libtess2.so",
             "libvgpu_wgpu_tess.so",
+            "libvgpu_pressure.so",
+            "libvgpu_fixture_nvtx_inject.so",
         ];
         if needed.iter().all(|n| target_dir().join(n).is_file()) {
             return;
