@@ -354,6 +354,8 @@ struct Plugin {
     stdin: ChildStdin,
     stdout: BufReader<ChildStdout>,
     channels: Vec<String>,
+    /// Why the worker was stopped, once it was.
+    dead: Option<String>,
 }
 
 impl Plugin {
@@ -388,6 +390,7 @@ impl Plugin {
             stdin,
             stdout,
             channels: Vec::new(),
+            dead: None,
         };
         // Loading may take longer than a poll: allow 10 s.
         match plugin.read(Duration::from_secs(10))? {
@@ -430,13 +433,18 @@ impl Plugin {
         };
         let _ = self.child.kill();
         let _ = self.child.wait();
-        match ended {
+        let why = match ended {
             Some(status) => format!("{why} ({status})"),
             None => why.to_string(),
-        }
+        };
+        self.dead = Some(why.clone());
+        why
     }
 
     fn poll(&mut self) -> Result<Values, String> {
+        if let Some(why) = &self.dead {
+            return Err(why.clone());
+        }
         if self.stdin.write_all(b"poll\n").is_err() || self.stdin.flush().is_err() {
             return Err(self.stop("its worker died"));
         }

@@ -238,6 +238,8 @@ fn a_monitor_plugin_is_polled_at_its_frequency_in_its_own_process() {
 fn a_monitor_plugin_that_crashes_or_hangs_costs_its_samples_and_nothing_else() {
     for (fault, cause) in [
         ("segfault@5", "its worker died (crashed: SIGSEGV)"),
+        // Poll 1 is the baseline taken before the job starts.
+        ("segfault@1", "its worker died (crashed: SIGSEGV)"),
         ("hang@5", "did not answer within 1000 ms"),
         ("error@5", "poll failed: deliberate error in poll"),
         ("panic@5", "poll failed: "),

@@ -37,6 +37,9 @@ struct VsOut {
     @builtin(position) pos: vec4<f32>,
     @location(0) grad: vec2<f32>,
     @location(1) @interpolate(flat) draw: u32,
+    // Solid paints are resolved per vertex: the fragment shader then reads no storage.
+    @location(2) @interpolate(flat) solid: vec4<f32>,
+    @location(3) @interpolate(flat) kind: u32,
 };
 
 @vertex
@@ -47,6 +50,9 @@ fn vs_main(@location(0) p: vec2<f32>, @location(1) draw: u32) -> VsOut {
     out.pos = vec4<f32>(px.x / globals.size.x * 2.0 - 1.0, 1.0 - px.y / globals.size.y * 2.0, 0.0, 1.0);
     out.grad = vec2<f32>(d.g.x * p.x + d.g.z * p.y + d.gt.x, d.g.y * p.x + d.g.w * p.y + d.gt.y);
     out.draw = draw;
+    out.kind = d.kind;
+    let a = d.p0.a * d.opacity;
+    out.solid = vec4<f32>(d.p0.rgb * a, a);
     return out;
 }
 
@@ -85,11 +91,12 @@ fn gradient_color(d: Draw, t_in: f32) -> vec4<f32> {
 
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
+    if (in.kind == 0u) {
+        return in.solid;
+    }
     let d = draws[in.draw];
     var color: vec4<f32>;
-    if (d.kind == 0u) {
-        color = d.p0;
-    } else if (d.kind == 1u) {
+    if (d.kind == 1u) {
         let a = d.p0.xy;
         let v = d.p0.zw - a;
         let l2 = dot(v, v);
