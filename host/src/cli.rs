@@ -1280,6 +1280,17 @@ fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
                     );
                 }
             }
+            if let Some(m) = &p.monitor {
+                let channels: Vec<&str> = m.channels.iter().map(|c| c.as_str()).collect();
+                println!(
+                    "\n{} monitors: {} (suggested {} Hz: --monitor {}={}hz)",
+                    m.name,
+                    channels.join(", "),
+                    m.default_hz,
+                    m.name,
+                    m.default_hz
+                );
+            }
         }
     }
     for r in &reg.refused {

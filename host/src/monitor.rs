@@ -17,9 +17,8 @@
 
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
-use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, ChildStdout, Command, Stdio};
+use std::process::{Child, ChildStdin, ChildStdout};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Barrier};
 use std::thread::JoinHandle;
@@ -361,27 +360,8 @@ struct Plugin {
 impl Plugin {
     fn spawn(file: &Path, stderr_log: &Path) -> Result<Plugin, String> {
         let fail = |e: std::io::Error| format!("cannot start its worker: {e}");
-        let log = std::fs::File::options()
-            .create(true)
-            .append(true)
-            .open(stderr_log)
-            .map_err(fail)?;
-        let mut cmd = Command::new(std::env::current_exe().map_err(fail)?);
-        cmd.arg("worker")
-            .arg("--monitor")
-            .arg("--plugin-file")
-            .arg(file)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::from(log));
-        // SAFETY: only async-signal-safe calls between fork and exec.
-        unsafe {
-            cmd.pre_exec(|| {
-                libc::setpgid(0, 0);
-                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
-                Ok(())
-            });
-        }
+        let mut cmd = crate::runner::worker_command(stderr_log).map_err(fail)?;
+        cmd.arg("--monitor").arg("--plugin-file").arg(file);
         let mut child = cmd.spawn().map_err(fail)?;
         let stdin = child.stdin.take().expect("piped stdin");
         let stdout = BufReader::new(child.stdout.take().expect("piped stdout"));

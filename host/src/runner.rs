@@ -137,26 +137,32 @@ pub fn status_from_exit(status: ExitStatus) -> Status {
     }
 }
 
+/// A `host worker` command: stdin and stdout piped, stderr appended to `stderr_log`, in a
+/// process group of its own, and killed when the host dies.
+pub fn worker_command(stderr_log: &Path) -> std::io::Result<Command> {
+    let log = File::options().create(true).append(true).open(stderr_log)?;
+    let mut cmd = Command::new(std::env::current_exe()?);
+    cmd.arg("worker")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::from(log));
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        cmd.pre_exec(|| {
+            // Own process group: a terminal's Ctrl-C reaches the host, which then stops the
+            // worker itself; and the worker dies with the host, even on SIGKILL.
+            libc::setpgid(0, 0);
+            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
+            Ok(())
+        });
+    }
+    Ok(cmd)
+}
+
 impl Worker {
     fn spawn(plugin: &Path, stderr_log: &Path) -> std::io::Result<Worker> {
-        let log = File::options().create(true).append(true).open(stderr_log)?;
-        let mut cmd = Command::new(std::env::current_exe()?);
-        cmd.arg("worker")
-            .arg("--plugin-file")
-            .arg(plugin)
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::from(log));
-        // SAFETY: only async-signal-safe calls between fork and exec.
-        unsafe {
-            cmd.pre_exec(|| {
-                // Own process group: a terminal's Ctrl-C reaches the host, which then stops the
-                // worker itself; and the worker dies with the host, even on SIGKILL.
-                libc::setpgid(0, 0);
-                libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
-                Ok(())
-            });
-        }
+        let mut cmd = worker_command(stderr_log)?;
+        cmd.arg("--plugin-file").arg(plugin);
         let mut child = cmd.spawn()?;
         let stdout = child.stdout.take().expect("piped stdout");
         let stdin = BufWriter::new(child.stdin.take().expect("piped stdin"));
