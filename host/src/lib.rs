@@ -11,6 +11,7 @@
 
 pub mod discover;
 pub mod load;
+pub mod cabi;
 pub mod scene;
 pub mod generate;
 pub mod plan;

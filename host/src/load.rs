@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 use abi_stable::library::{lib_header_from_path, LibraryError};
 use abi_stable::std_types::RResult;
 use vgpu_plugin_api::{
-    MonitorInfo, PluginModuleRef, RendererBox, RendererInfo, TessellatorBox, TessellatorInfo,
-    ABI_VERSION,
+    MonitorBox, MonitorInfo, PluginModuleRef, RendererBox, RendererInfo, TessellatorBox,
+    TessellatorInfo, ABI_VERSION,
 };
 
 use std::io::Read;
@@ -40,7 +40,7 @@ pub enum LoadError {
         detail: String,
     },
     /// A shared library without the vgpu root module.
-    #[error("not a vgpu plugin: no abi_stable root module exported")]
+    #[error("not a vgpu plugin: exports neither an abi_stable root module nor vgpu_plugin_entry")]
     NotAPlugin,
     /// Built against another plugin-api version.
     #[error(
@@ -51,6 +51,20 @@ pub enum LoadError {
         expected: String,
         /// The plugin's plugin-api version.
         found: String,
+    },
+    /// A C plugin whose table has another version.
+    #[error("C ABI version mismatch: host reads vgpu_plugin_v1 tables (version {expected}), plugin's table is version {found}")]
+    CAbiMismatch {
+        /// The host's table version.
+        expected: u32,
+        /// The plugin's.
+        found: u32,
+    },
+    /// A C plugin whose table is malformed.
+    #[error("bad C plugin table: {detail}")]
+    CTable {
+        /// What is wrong.
+        detail: String,
     },
     /// Same version number but the types differ.
     #[error("ABI layout mismatch: {detail}")]
@@ -211,14 +225,32 @@ pub fn check_elf(path: &Path) -> Result<(), LoadError> {
     Ok(())
 }
 
-/// Opens a plugin file and checks its ABI; returns the root module. Runs only in probe and
-/// worker processes.
-pub fn open_module(path: &Path) -> Result<PluginModuleRef, LoadError> {
+/// An opened plugin: an abi_stable root module, or a C plugin's function table.
+#[derive(Clone, Copy)]
+pub enum Module {
+    /// A Rust plugin.
+    Rust(PluginModuleRef),
+    /// A C plugin (`plugin-api/include/vgpu_plugin.h`).
+    C(crate::cabi::CTable),
+}
+
+/// Opens a plugin file and checks its ABI: a C plugin's table if it exports
+/// `vgpu_plugin_entry`, else the abi_stable root module. Runs only in probe and worker
+/// processes.
+pub fn open_module(path: &Path) -> Result<Module, LoadError> {
     let meta = std::fs::metadata(path).map_err(|_| LoadError::Missing)?;
     if meta.is_dir() {
         return Err(LoadError::Directory);
     }
     check_elf(path)?;
+    if let Some(table) = crate::cabi::open(path)? {
+        return Ok(Module::C(table));
+    }
+    open_rust_module(path).map(Module::Rust)
+}
+
+/// Opens an abi_stable plugin (after [`open_module`]'s checks).
+fn open_rust_module(path: &Path) -> Result<PluginModuleRef, LoadError> {
     let header = lib_header_from_path(path).map_err(map_library_error)?;
     // abi_stable accepts a newer minor version and then fails deep in the layout check; the
     // rule here is stricter and says so plainly: same minor while at 0.x, same major after.
@@ -250,7 +282,11 @@ pub fn abi_compatible(expected: &str, found: &str) -> bool {
 }
 
 /// Creates a renderer instance from a module.
-pub fn new_renderer(module: PluginModuleRef) -> Result<Option<RendererBox>, LoadError> {
+pub fn new_renderer(module: Module) -> Result<Option<RendererBox>, LoadError> {
+    let module = match module {
+        Module::Rust(m) => m,
+        Module::C(table) => return table.new_renderer().map(Some),
+    };
     let Some(factory) = module.new_renderer() else {
         return Ok(None);
     };
@@ -263,8 +299,11 @@ pub fn new_renderer(module: PluginModuleRef) -> Result<Option<RendererBox>, Load
     }
 }
 
-/// Creates a tessellator instance from a module.
-pub fn new_tessellator(module: PluginModuleRef) -> Result<Option<TessellatorBox>, LoadError> {
+/// Creates a tessellator instance from a module (C plugins have none).
+pub fn new_tessellator(module: Module) -> Result<Option<TessellatorBox>, LoadError> {
+    let Module::Rust(module) = module else {
+        return Ok(None);
+    };
     let Some(factory) = module.new_tessellator() else {
         return Ok(None);
     };
@@ -274,6 +313,20 @@ pub fn new_tessellator(module: PluginModuleRef) -> Result<Option<TessellatorBox>
             role: "tessellator".into(),
             message: e.message.into(),
         }),
+    }
+}
+
+/// Creates a monitor instance from a module (C plugins have none).
+pub fn new_monitor(module: Module) -> Result<Option<MonitorBox>, LoadError> {
+    let Module::Rust(module) = module else {
+        return Ok(None);
+    };
+    match module.new_monitor() {
+        Some(factory) => factory()
+            .into_result()
+            .map(Some)
+            .map_err(|e| factory_error("monitor", e)),
+        None => Ok(None),
     }
 }
 
@@ -288,6 +341,14 @@ fn factory_error(role: &'static str, e: vgpu_plugin_api::PluginError) -> LoadErr
 /// the probe side of [`load`]).
 pub fn probe(path: &Path) -> Result<Probe, LoadError> {
     let module = open_module(path)?;
+    if let Module::C(table) = module {
+        // The table describes the renderer statically; no instance is needed.
+        return Ok(Probe {
+            renderer: Some(table.info()?),
+            tessellator: None,
+            monitor: None,
+        });
+    }
     let renderer = match new_renderer(module)? {
         Some(r) => Some(
             r.info()
@@ -304,17 +365,12 @@ pub fn probe(path: &Path) -> Result<Probe, LoadError> {
         ),
         None => None,
     };
-    let monitor = match module.new_monitor() {
-        Some(factory) => {
-            let m = factory()
+    let monitor = match new_monitor(module)? {
+        Some(m) => Some(
+            m.info()
                 .into_result()
-                .map_err(|e| factory_error("monitor", e))?;
-            Some(
-                m.info()
-                    .into_result()
-                    .map_err(|e| factory_error("monitor", e))?,
-            )
-        }
+                .map_err(|e| factory_error("monitor", e))?,
+        ),
         None => None,
     };
     let names = [

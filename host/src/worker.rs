@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use abi_stable::std_types::{RResult, RSlice};
-use vgpu_plugin_api::{ErrorKind, Pixels, PluginError, PluginModuleRef, RendererBox, Scene};
+use vgpu_plugin_api::{ErrorKind, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
 use crate::protocol::{
@@ -64,12 +64,10 @@ pub fn monitor(plugin_file: &Path) -> anyhow::Result<()> {
         channel.flush()
     };
     let opened = load::open_module(plugin_file)
+        .and_then(load::new_monitor)
         .map_err(|e| e.to_string())
-        .and_then(|module| {
-            let factory = module
-                .new_monitor()
-                .ok_or_else(|| "the plugin provides no monitor".to_string())?;
-            let m = factory().into_result().map_err(|e| e.message.to_string())?;
+        .and_then(|m| {
+            let m = m.ok_or_else(|| "the plugin provides no monitor".to_string())?;
             let info = m.info().into_result().map_err(|e| e.message.to_string())?;
             Ok((m, info))
         });
@@ -183,7 +181,7 @@ fn nanos(t: Instant) -> u64 {
 
 /// Measures one job: init, cold frame, dry samples, wet samples, readback, counters.
 pub fn render_job(
-    module: PluginModuleRef,
+    module: load::Module,
     job: &RenderJob,
     stage: &mut dyn FnMut(Stage),
 ) -> Result<RenderSamples, Failure> {
@@ -318,7 +316,7 @@ pub fn render_job(
 }
 
 /// Measures one tessellation job: the first call, then `samples` timed calls.
-pub fn tessellate_job(module: PluginModuleRef, job: &TessJob) -> Result<TessSamples, Failure> {
+pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples, Failure> {
     let scene = read_scene(&job.scene_file).map_err(|m| Failure {
         stage: Stage::Load,
         kind: FailureKind::Error,

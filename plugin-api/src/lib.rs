@@ -17,9 +17,12 @@
 //! version. Integer-newtype enums (`FillRule`, `BlendMode`, `Feature`, ...) may gain values in
 //! a compatible version; treat unknown values as unsupported.
 //!
-//! # Limitations
-//! Only Rust plugins (abi_stable) are loaded; a C function table is planned but not part of
-//! this version.
+//! # C plugins
+//! A renderer written in C (or anything with a C ABI) implements the versioned function table
+//! of `include/vgpu_plugin.h` instead: one exported `vgpu_plugin_entry()` returning a static
+//! `vgpu_plugin_v1` (`abi_version`, `struct_size`, name, kind, features, and `create`,
+//! `destroy`, `init`, `prepare`, `render`, `read_pixels`). Version 1 carries a renderer that
+//! takes SVG source; tessellators and monitors are Rust-only.
 
 pub mod guard;
 

@@ -51,7 +51,9 @@ fn list_refuses_bad_files_each_with_one_line() {
     };
     assert!(line("x.so").contains("not a shared library"), "{out}");
     assert!(
-        line("libsystem.so").ends_with("not a vgpu plugin: no abi_stable root module exported"),
+        line("libsystem.so").ends_with(
+            "not a vgpu plugin: exports neither an abi_stable root module nor vgpu_plugin_entry"
+        ),
         "{out}"
     );
     let abi = line("libold_abi.so");

@@ -3,6 +3,7 @@
 mod support;
 
 mod accuracy;
+mod cplugin;
 mod effects;
 mod faults;
 mod gpu;

@@ -207,3 +207,36 @@ pub fn read_png(path: &Path) -> vgpu_host::analyze::image::Rgba {
         data,
     }
 }
+
+/// Compiles the C renderer fixture (`tests/fixtures/c-renderer/renderer.c`) with the C compiler
+/// (`CC`, else `cc`) against `plugin-api/include`, with extra `-D` definitions; cached per
+/// definition set under target/c-fixtures/.
+pub fn c_plugin(defines: &[&str]) -> PathBuf {
+    static BUILT: std::sync::Mutex<Vec<(String, PathBuf)>> = std::sync::Mutex::new(Vec::new());
+    let key = defines.join(" ");
+    let mut built = BUILT.lock().unwrap();
+    if let Some((_, p)) = built.iter().find(|(k, _)| *k == key) {
+        return p.clone();
+    }
+    let dir = root()
+        .join("target/c-fixtures")
+        .join(format!("v{}", built.len()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("libvgpu_fixture_c_rects.so");
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let mut cmd = Command::new(&cc);
+    cmd.args(["-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-I"])
+        .arg(root().join("plugin-api/include"))
+        .arg(root().join("tests/fixtures/c-renderer/renderer.c"))
+        .arg("-o")
+        .arg(&out);
+    for d in defines {
+        cmd.arg(format!("-D{d}"));
+    }
+    let status = cmd
+        .status()
+        .unwrap_or_else(|e| panic!("run the C compiler `{cc}`: {e}"));
+    assert!(status.success(), "compiling the C fixture failed");
+    built.push((key, out.clone()));
+    out
+}
