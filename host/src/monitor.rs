@@ -133,6 +133,12 @@ pub struct MonitorSummary {
     pub cpu_max_pct: Option<f64>,
     /// Peak resident memory of the worker, bytes.
     pub rss_peak_bytes: Option<u64>,
+    /// Mean utilisation of the busiest NVIDIA GPU, % (the `gpu` monitor).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gpu_util_mean_pct: Option<f64>,
+    /// Peak memory used on the fullest NVIDIA GPU, bytes (device-wide, every process).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gpu_mem_peak_bytes: Option<u64>,
     /// Monitors that stopped during the job, and why.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub failures: Vec<String>,
@@ -653,12 +659,37 @@ pub fn summarize(samples: &[MonitorSample], missed: usize, failures: &[String]) 
     };
     let cpu = chan("cpu", "cpu_pct");
     let rss = chan("mem", "rss_bytes");
+    // Per sample, the busiest (or fullest) device: `util_pct`, or `gpu<i>_util_pct` with
+    // several devices.
+    let per_sample = |suffix: &str| -> Vec<f64> {
+        samples
+            .iter()
+            .filter(|s| s.monitor == "gpu")
+            .filter_map(|s| {
+                s.values
+                    .iter()
+                    .filter(|v| {
+                        let device = v.0.strip_prefix("gpu").and_then(|r| r.split_once('_'));
+                        v.0 == suffix
+                            || device
+                                .is_some_and(|(i, rest)| rest == suffix && i.parse::<u32>().is_ok())
+                    })
+                    .map(|v| v.1)
+                    .reduce(f64::max)
+            })
+            .collect()
+    };
+    let gpu_util = per_sample("util_pct");
+    let gpu_mem = per_sample("mem_used_bytes");
     MonitorSummary {
         samples: samples.len(),
         missed_deadlines: missed,
         cpu_mean_pct: (!cpu.is_empty()).then(|| cpu.iter().sum::<f64>() / cpu.len() as f64),
         cpu_max_pct: cpu.iter().copied().reduce(f64::max),
         rss_peak_bytes: rss.iter().copied().reduce(f64::max).map(|v| v as u64),
+        gpu_util_mean_pct: (!gpu_util.is_empty())
+            .then(|| gpu_util.iter().sum::<f64>() / gpu_util.len() as f64),
+        gpu_mem_peak_bytes: gpu_mem.iter().copied().reduce(f64::max).map(|v| v as u64),
         failures: failures.to_vec(),
     }
 }

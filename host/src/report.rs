@@ -322,6 +322,8 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "cpu_mean_pct",
         "cpu_max_pct",
         "rss_peak_mb",
+        "gpu_util_mean_pct",
+        "gpu_mem_peak_mb",
         "monitor_missed_deadlines",
         "counters",
     ])?;
@@ -391,6 +393,11 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
             monitor_field(r, |m| m.cpu_max_pct.map(|v| format!("{v:.1}"))),
             monitor_field(r, |m| {
                 m.rss_peak_bytes
+                    .map(|v| format!("{:.1}", v as f64 / 1048576.0))
+            }),
+            monitor_field(r, |m| m.gpu_util_mean_pct.map(|v| format!("{v:.1}"))),
+            monitor_field(r, |m| {
+                m.gpu_mem_peak_bytes
                     .map(|v| format!("{:.1}", v as f64 / 1048576.0))
             }),
             monitor_field(r, |m| Some(m.missed_deadlines.to_string())),
@@ -1210,6 +1217,16 @@ pub fn monitor_lines(rows: &[Row]) {
         }
         if let Some(b) = rss {
             line += &format!(", peak RSS {:.1} MB", b as f64 / 1048576.0);
+        }
+        let gpu: Vec<f64> = ms.iter().filter_map(|m| m.gpu_util_mean_pct).collect();
+        if !gpu.is_empty() {
+            line += &format!(
+                ", mean GPU use {:.1}%",
+                gpu.iter().sum::<f64>() / gpu.len() as f64
+            );
+        }
+        if let Some(b) = ms.iter().filter_map(|m| m.gpu_mem_peak_bytes).max() {
+            line += &format!(", peak GPU memory {:.1} MB", b as f64 / 1048576.0);
         }
         println!("{line}");
         if missed > 0 {

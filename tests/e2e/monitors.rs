@@ -311,3 +311,57 @@ fn gpu_monitor_without_nvml_says_so_in_one_line() {
         );
     }
 }
+
+#[test]
+fn gpu_monitor_reads_utilisation_memory_clocks_and_power_through_nvml() {
+    // A stand-in libnvidia-ml.so.1 with fixed readings, found through LD_LIBRARY_PATH the way
+    // the driver's is found on the loader path.
+    let nvml =
+        crate::support::c_library("tests/fixtures/fake-nvml/nvml.c", "libnvidia-ml.so.1", &[]);
+    let scenes = crate::support::scene_dir(&[], &[("sleep1s@render.svg", SQUARE)]);
+    for devices in ["1", "2"] {
+        let out = tempfile::tempdir().unwrap();
+        let o = run_monitored(
+            scenes.path(),
+            out.path(),
+            &["gpu=20hz"],
+            &[
+                ("LD_LIBRARY_PATH", nvml.parent().unwrap().to_str().unwrap()),
+                ("FAKE_NVML_DEVICES", devices),
+            ],
+        );
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{stderr}");
+        assert!(!stderr.contains("GPU monitor"), "{stderr}");
+        let dir = only_run_dir(out.path());
+        let mut r = csv::Reader::from_path(dir.join("monitors/gpu.csv")).unwrap();
+        let headers = r.headers().unwrap().clone();
+        let records: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+        assert!(records.len() >= 20, "{} samples", records.len());
+        let value = |name: &str| -> f64 {
+            let c = headers
+                .iter()
+                .position(|h| h == name)
+                .unwrap_or_else(|| panic!("no column {name} in {headers:?}"));
+            records[0][c].parse().unwrap()
+        };
+        let p = if devices == "1" { "" } else { "gpu1_" };
+        // Units converted: milliwatts to watts, bytes kept.
+        assert_eq!(value(&format!("{p}power_w")), 123.456);
+        assert_eq!(value(&format!("{p}mem_used_bytes")), 1073741824.0);
+        assert_eq!(value(&format!("{p}sm_clock_mhz")), 1410.0);
+        assert_eq!(value(&format!("{p}mem_clock_mhz")), 1593.0);
+        assert_eq!(value(&format!("{p}temp_c")), 55.0);
+        let rows = rows(&dir);
+        let m = &rows[0]["monitor"];
+        // The busiest device: 37% on one, 38% on the second of two.
+        let util = if devices == "1" { 37.0 } else { 38.0 };
+        assert_eq!(m["gpu_util_mean_pct"].as_f64().unwrap(), util);
+        assert_eq!(m["gpu_mem_peak_bytes"].as_u64().unwrap(), 1 << 30);
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains(&format!("mean GPU use {util:.1}%")),
+            "{stdout}"
+        );
+    }
+}

@@ -208,13 +208,13 @@ pub fn read_png(path: &Path) -> vgpu_host::analyze::image::Rgba {
     }
 }
 
-/// Compiles the C renderer fixture (`tests/fixtures/c-renderer/renderer.c`) with the C compiler
-/// (`CC`, else `cc`) against `plugin-api/include`, with extra `-D` definitions; cached per
-/// definition set under target/c-fixtures/.
-pub fn c_plugin(defines: &[&str]) -> PathBuf {
+/// Compiles a C fixture (`source`, relative to the repository) into a shared library named
+/// `file_name`, with the C compiler (`CC`, else `cc`), against `plugin-api/include` and with
+/// extra `-D` definitions; cached per (source, definitions) under target/c-fixtures/.
+pub fn c_library(source: &str, file_name: &str, defines: &[&str]) -> PathBuf {
     static BUILT: std::sync::Mutex<Vec<(String, PathBuf)>> = std::sync::Mutex::new(Vec::new());
-    let key = defines.join(" ");
-    let mut built = BUILT.lock().unwrap();
+    let key = format!("{source} {}", defines.join(" "));
+    let mut built = BUILT.lock().unwrap_or_else(|e| e.into_inner());
     if let Some((_, p)) = built.iter().find(|(k, _)| *k == key) {
         return p.clone();
     }
@@ -222,12 +222,12 @@ pub fn c_plugin(defines: &[&str]) -> PathBuf {
         .join("target/c-fixtures")
         .join(format!("v{}", built.len()));
     std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("libvgpu_fixture_c_rects.so");
+    let out = dir.join(file_name);
     let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
     let mut cmd = Command::new(&cc);
     cmd.args(["-shared", "-fPIC", "-O2", "-Wall", "-Werror", "-I"])
         .arg(root().join("plugin-api/include"))
-        .arg(root().join("tests/fixtures/c-renderer/renderer.c"))
+        .arg(root().join(source))
         .arg("-o")
         .arg(&out);
     for d in defines {
@@ -236,7 +236,16 @@ pub fn c_plugin(defines: &[&str]) -> PathBuf {
     let status = cmd
         .status()
         .unwrap_or_else(|e| panic!("run the C compiler `{cc}`: {e}"));
-    assert!(status.success(), "compiling the C fixture failed");
+    assert!(status.success(), "compiling {source} failed");
     built.push((key, out.clone()));
     out
+}
+
+/// The C renderer fixture (`tests/fixtures/c-renderer/renderer.c`), built with `defines`.
+pub fn c_plugin(defines: &[&str]) -> PathBuf {
+    c_library(
+        "tests/fixtures/c-renderer/renderer.c",
+        "libvgpu_fixture_c_rects.so",
+        defines,
+    )
 }
