@@ -70,9 +70,69 @@ pub enum Commands {
     Effects(EffectsArgs),
     /// Hard cases and metamorphic checks: what stays stable, and where each plugin breaks.
     Stability(StabilityArgs),
+    /// What changed between two runs: real slowdowns and speedups (not noise), broken and
+    /// fixed jobs, lost accuracy. Exits 3 when something got worse.
+    Compare(CompareArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
+}
+
+/// `host compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// The baseline run folder.
+    pub old: PathBuf,
+    /// The run folder to judge against it.
+    pub new: PathBuf,
+    /// Relative change of a median that counts: `5%` or `0.05`.
+    #[arg(long, default_value = "5%", value_parser = parse_fraction)]
+    pub threshold: f64,
+    /// Increase of the mean error vs the reference that counts, in percentage points of full
+    /// scale.
+    #[arg(long, default_value_t = 0.05)]
+    pub accuracy_threshold: f64,
+    /// Show every compared timing, not only the changed ones.
+    #[arg(long)]
+    pub all: bool,
+    /// Also write every compared timing to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+fn parse_fraction(s: &str) -> Result<f64, String> {
+    let v = match s.strip_suffix('%') {
+        Some(p) => p.trim().parse::<f64>().map(|v| v / 100.0),
+        None => s.trim().parse::<f64>(),
+    }
+    .map_err(|_| format!("`{s}` is not a fraction (5% or 0.05)"))?;
+    if !(v > 0.0 && v < 10.0) {
+        return Err(format!("{s} is outside 0 < t < 1000%"));
+    }
+    Ok(v)
+}
+
+fn compare_runs(args: &CompareArgs) -> Result<()> {
+    let (old_rows, old_info) = crate::compare::read_run(&args.old)?;
+    let (new_rows, new_info) = crate::compare::read_run(&args.new)?;
+    for c in crate::compare::caveats(&old_info, &new_info) {
+        eprintln!("host: warning: {c}");
+    }
+    let th = crate::compare::Thresholds {
+        time: args.threshold,
+        accuracy_pct: args.accuracy_threshold,
+        resamples: crate::analyze::BOOTSTRAP_RESAMPLES,
+    };
+    let c = crate::compare::compare(&old_rows, &new_rows, th);
+    print!("{}", crate::compare::render(&c, th, args.all));
+    if let Some(path) = &args.csv {
+        crate::compare::write_csv(path, &c)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if c.regressed() {
+        std::process::exit(3);
+    }
+    Ok(())
 }
 
 /// `host list`.
@@ -521,6 +581,7 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Conformance(args) => conformance(&cli.plugins, &args),
         Commands::Effects(args) => effects(&cli.plugins, &args),
         Commands::Stability(args) => stability(&cli.plugins, &args),
+        Commands::Compare(args) => compare_runs(&args),
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) if args.monitor => crate::worker::monitor(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
@@ -1380,11 +1441,7 @@ pub fn create_run_dir(out: &Path) -> Result<(String, PathBuf)> {
 
 /// Reads `run.json` of a run folder.
 fn read_run_info(dir: &Path) -> Result<RunInfo> {
-    let path = dir.join("run.json");
-    let text = std::fs::read_to_string(&path)
-        .with_context(|| format!("cannot read {}", path.display()))?;
-    serde_json::from_str(&text)
-        .with_context(|| format!("{} is not a vgpu-bench run.json", path.display()))
+    RunInfo::read(dir)
 }
 
 fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {

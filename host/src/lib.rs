@@ -30,6 +30,7 @@ pub mod plot;
 pub mod conformance;
 pub mod effects;
 pub mod stability;
+pub mod compare;
 pub mod machine;
 pub mod bench;
 pub mod cli;

@@ -96,6 +96,16 @@ pub struct RunInfo {
 }
 
 impl RunInfo {
+    /// Reads `run.json` of a run folder.
+    pub fn read(run_dir: &Path) -> anyhow::Result<RunInfo> {
+        use anyhow::Context;
+        let path = run_dir.join("run.json");
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("cannot read {}", path.display()))?;
+        serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a vgpu-bench run.json", path.display()))
+    }
+
     /// Writes `run.json` (atomically: a temporary file, then a rename).
     pub fn write(&self, run_dir: &Path) -> std::io::Result<()> {
         let tmp = run_dir.join("run.json.tmp");

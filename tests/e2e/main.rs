@@ -3,6 +3,7 @@
 mod support;
 
 mod accuracy;
+mod compare;
 mod cplugin;
 mod effects;
 mod faults;

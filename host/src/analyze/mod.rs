@@ -1,6 +1,7 @@
 //! Analysis: statistics over samples, line fits, geometry checks and pixel conversions.
 //! Pure: no I/O.
 
+pub mod compare;
 pub mod fit;
 pub mod geometry;
 pub mod image;

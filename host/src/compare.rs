@@ -1,0 +1,320 @@
+//! `host compare OLD NEW`: the rows of two run folders matched by job identity, and what
+//! changed between them: timings that are really slower or faster (see
+//! [`analyze::compare`](crate::analyze::compare)), statuses that broke or were fixed, images
+//! that got less accurate, and jobs present in only one run.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::{Context, Result};
+
+use crate::analyze::compare::{median_ratio, ratio_from_estimates, verdict, Change, Verdict};
+use crate::measure::Row;
+
+/// Thresholds of a comparison.
+#[derive(Clone, Copy, Debug)]
+pub struct Thresholds {
+    /// Relative timing change that matters (0.05: 5%).
+    pub time: f64,
+    /// Increase of the mean absolute error vs the reference that matters, in percentage
+    /// points of full scale.
+    pub accuracy_pct: f64,
+    /// Bootstrap resamples.
+    pub resamples: usize,
+}
+
+/// One compared timing of one job.
+#[derive(Clone, Debug)]
+pub struct TimingChange {
+    /// `plugin / scene [setting]`.
+    pub job: String,
+    /// `wet`, `dry` or `tessellate`.
+    pub metric: &'static str,
+    /// Old and new medians, ns.
+    pub old_ns: f64,
+    /// New median, ns.
+    pub new_ns: f64,
+    /// The change with its interval.
+    pub change: Change,
+    /// What it means.
+    pub verdict: Verdict,
+}
+
+/// What changed between two runs.
+#[derive(Clone, Debug, Default)]
+pub struct Comparison {
+    /// Every compared timing.
+    pub timings: Vec<TimingChange>,
+    /// Jobs that were ok and are not: (job, old status, new status).
+    pub broke: Vec<(String, String, String)>,
+    /// Jobs that failed and are ok now.
+    pub fixed: Vec<(String, String)>,
+    /// Jobs whose image got less accurate: (job, old %, new %).
+    pub less_accurate: Vec<(String, f64, f64)>,
+    /// Jobs only in the old run.
+    pub only_old: Vec<String>,
+    /// Jobs only in the new run.
+    pub only_new: Vec<String>,
+}
+
+impl Comparison {
+    /// Timings that got slower.
+    pub fn slower(&self) -> impl Iterator<Item = &TimingChange> {
+        self.timings.iter().filter(|t| t.verdict == Verdict::Slower)
+    }
+
+    /// Whether anything got worse: slower, broken, or less accurate.
+    pub fn regressed(&self) -> bool {
+        self.slower().next().is_some() || !self.broke.is_empty() || !self.less_accurate.is_empty()
+    }
+}
+
+/// The identity of a job across runs: what was run, not when or as which job number.
+fn key(r: &Row) -> String {
+    let l = &r.label;
+    let knobs: Vec<String> = l.knobs.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!(
+        "{} | {} / {} | {}x{} | {} | {} {}",
+        l.suite,
+        l.plugin,
+        l.scene,
+        l.width,
+        l.height,
+        knobs.join(","),
+        l.primitive.as_deref().unwrap_or(""),
+        l.primitives.map(|n| n.to_string()).unwrap_or_default(),
+    )
+}
+
+/// How a job is shown.
+fn title(r: &Row) -> String {
+    let l = &r.label;
+    let mut t = format!("{} / {}", l.plugin, l.scene);
+    if l.suite != "render" {
+        t = format!("{t} ({})", l.suite);
+    }
+    if !l.knobs.is_empty() {
+        let knobs: Vec<String> = l.knobs.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        t = format!("{t} [{}]", knobs.join(", "));
+    }
+    if let (Some(p), Some(n)) = (&l.primitive, l.primitives) {
+        t = format!("{t} {n} {p}");
+    }
+    t
+}
+
+/// Compares the rows of two runs.
+pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
+    let index = |rows: &[Row]| -> BTreeMap<String, Row> {
+        rows.iter().map(|r| (key(r), r.clone())).collect()
+    };
+    let (old, new) = (index(old), index(new));
+    let mut c = Comparison::default();
+    for (k, o) in &old {
+        let Some(n) = new.get(k) else {
+            c.only_old.push(title(o));
+            continue;
+        };
+        let job = title(n);
+        match (o.is_ok(), n.is_ok()) {
+            (true, false) => {
+                c.broke.push((job, o.status.clone(), n.status.clone()));
+                continue;
+            }
+            (false, true) => c.fixed.push((job.clone(), o.status.clone())),
+            (false, false) => continue,
+            (true, true) => {}
+        }
+        let seed = k
+            .bytes()
+            .fold(0x5EED_u64, |h, b| h.rotate_left(5) ^ b as u64);
+        let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
+            if let Some(change) = change {
+                c.timings.push(TimingChange {
+                    job: job.clone(),
+                    metric,
+                    old_ns,
+                    new_ns,
+                    change,
+                    verdict: verdict(&change, th.time),
+                });
+            }
+        };
+        if !o.frames_ns.is_empty() && !n.frames_ns.is_empty() {
+            let f = |v: &[u64]| v.iter().map(|&x| x as f64).collect::<Vec<_>>();
+            let (a, b) = (f(&o.frames_ns), f(&n.frames_ns));
+            let (ow, nw) = (o.wet.as_ref(), n.wet.as_ref());
+            push(
+                "wet",
+                median_ratio(&a, &b, th.resamples, seed),
+                ow.map_or(0.0, |e| e.median),
+                nw.map_or(0.0, |e| e.median),
+            );
+        }
+        if let (Some(a), Some(b)) = (&o.dry, &n.dry) {
+            push("dry", ratio_from_estimates(a, b), a.median, b.median);
+        }
+        if let (Some(a), Some(b)) = (&o.tessellate, &n.tessellate) {
+            push("tessellate", ratio_from_estimates(a, b), a.median, b.median);
+        }
+        if let (Some(a), Some(b)) = (&o.accuracy, &n.accuracy) {
+            let (pa, pb) = (a.mae_fraction() * 100.0, b.mae_fraction() * 100.0);
+            if pb - pa > th.accuracy_pct {
+                c.less_accurate.push((job.clone(), pa, pb));
+            }
+        }
+    }
+    for (k, n) in &new {
+        if !old.contains_key(k) {
+            c.only_new.push(title(n));
+        }
+    }
+    c
+}
+
+/// Reads a run folder's rows and its `run.json`.
+pub fn read_run(dir: &Path) -> Result<(Vec<Row>, crate::report::RunInfo)> {
+    let info = crate::report::RunInfo::read(dir)?;
+    let rows = crate::report::read_rows(&dir.join("measurements.jsonl"))
+        .with_context(|| format!("cannot read {}/measurements.jsonl", dir.display()))?;
+    Ok((rows, info))
+}
+
+/// Why timings of the two runs may not be comparable: other machines, other GPU adapters.
+pub fn caveats(old: &crate::report::RunInfo, new: &crate::report::RunInfo) -> Vec<String> {
+    let mut out = Vec::new();
+    let (a, b) = (&old.machine, &new.machine);
+    if a.cpu != b.cpu || a.logical_cpus != b.logical_cpus {
+        out.push(format!(
+            "the runs are from different machines ({}, {} CPUs vs {}, {} CPUs): timings compare the machines too",
+            a.cpu, a.logical_cpus, b.cpu, b.logical_cpus
+        ));
+    }
+    for p in &new.plugins {
+        if let Some(q) = old.plugins.iter().find(|q| q.name == p.name) {
+            let adapter = |r: &crate::report::PluginRecord| r.device.get("adapter").cloned();
+            if adapter(q) != adapter(p) {
+                out.push(format!(
+                    "`{}` ran on another adapter ({} vs {})",
+                    p.name,
+                    adapter(q).unwrap_or_else(|| "none".into()),
+                    adapter(p).unwrap_or_else(|| "none".into())
+                ));
+            }
+            if q.version != p.version {
+                out.push(format!(
+                    "`{}` is version {} in old, {} in new",
+                    p.name, q.version, p.version
+                ));
+            }
+        }
+    }
+    out
+}
+
+fn ms(ns: f64) -> String {
+    format!("{:.3}", ns / 1e6)
+}
+
+/// The comparison as text: the changed timings in a table (every timing with `all`), then
+/// statuses, accuracy and coverage, then a summary line.
+pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
+    let mut out = String::new();
+    let shown: Vec<&TimingChange> = c
+        .timings
+        .iter()
+        .filter(|t| all || t.verdict != Verdict::Unchanged)
+        .collect();
+    if !shown.is_empty() {
+        let mut t = comfy_table::Table::new();
+        t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+        t.set_header([
+            "job",
+            "metric",
+            "old ms",
+            "new ms",
+            "new/old (95% CI)",
+            "verdict",
+        ]);
+        for x in shown {
+            t.add_row([
+                x.job.clone(),
+                x.metric.to_string(),
+                ms(x.old_ns),
+                ms(x.new_ns),
+                format!(
+                    "{:.3} ({:.3}..{:.3})",
+                    x.change.ratio, x.change.low, x.change.high
+                ),
+                x.verdict.name().to_string(),
+            ]);
+        }
+        out += &format!("{t}\n");
+    }
+    for (job, was, is) in &c.broke {
+        out += &format!("broke: {job}: {was} -> {is}\n");
+    }
+    for (job, was) in &c.fixed {
+        out += &format!("fixed: {job}: {was} -> ok\n");
+    }
+    for (job, a, b) in &c.less_accurate {
+        out += &format!("less accurate: {job}: mean error {a:.3}% -> {b:.3}%\n");
+    }
+    // Coverage lists can be long (another suite, another asset folder): the first few.
+    for (what, jobs) in [("only in old", &c.only_old), ("only in new", &c.only_new)] {
+        let limit = if all { usize::MAX } else { 5 };
+        for job in jobs.iter().take(limit) {
+            out += &format!("{what}: {job}\n");
+        }
+        if jobs.len() > limit {
+            out += &format!(
+                "{what}: ... and {} more (--all lists them)\n",
+                jobs.len() - limit
+            );
+        }
+    }
+    let count = |v: Verdict| c.timings.iter().filter(|t| t.verdict == v).count();
+    out += &format!(
+        "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1): {} slower, {} faster, {} unchanged; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
+        c.timings.len(),
+        th.time * 100.0,
+        count(Verdict::Slower),
+        count(Verdict::Faster),
+        count(Verdict::Unchanged),
+        c.broke.len(),
+        c.fixed.len(),
+        c.less_accurate.len(),
+        th.accuracy_pct,
+        c.only_old.len(),
+        c.only_new.len(),
+    );
+    out
+}
+
+/// Writes every compared timing as CSV.
+pub fn write_csv(path: &Path, c: &Comparison) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record([
+        "job",
+        "metric",
+        "old_median_ms",
+        "new_median_ms",
+        "ratio",
+        "ratio_ci_low",
+        "ratio_ci_high",
+        "verdict",
+    ])?;
+    for t in &c.timings {
+        w.write_record([
+            t.job.clone(),
+            t.metric.to_string(),
+            ms(t.old_ns),
+            ms(t.new_ns),
+            format!("{:.4}", t.change.ratio),
+            format!("{:.4}", t.change.low),
+            format!("{:.4}", t.change.high),
+            t.verdict.name().to_string(),
+        ])?;
+    }
+    w.flush()
+}
