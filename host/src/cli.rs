@@ -73,9 +73,18 @@ pub enum Commands {
     /// What changed between two runs: real slowdowns and speedups (not noise), broken and
     /// fixed jobs, lost accuracy. Exits 3 when something got worse.
     Compare(CompareArgs),
+    /// Write (again) a run folder's self-contained `report.html`.
+    Report(ReportArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
+}
+
+/// `host report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The run folder.
+    pub run_dir: PathBuf,
 }
 
 /// `host compare`.
@@ -582,6 +591,14 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Effects(args) => effects(&cli.plugins, &args),
         Commands::Stability(args) => stability(&cli.plugins, &args),
         Commands::Compare(args) => compare_runs(&args),
+        Commands::Report(args) => {
+            let info = RunInfo::read(&args.run_dir)?;
+            let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;
+            let path = crate::html::write_report(&args.run_dir, &info, &rows)
+                .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
+            println!("report: {}", path.display());
+            Ok(())
+        }
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) if args.monitor => crate::worker::monitor(&args.plugin_file),
         Commands::Worker(args) => crate::worker::run(&args.plugin_file),
@@ -1757,6 +1774,11 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     if let Some(e) = files_out.error {
         bail!("results in {} are incomplete: {e}", run_dir.display());
     }
+    // Every row of the run, those of an earlier part of a resumed run included.
+    let all_rows = crate::report::read_rows(&run_dir.join("measurements.jsonl"))?;
+    let report = crate::html::write_report(&run_dir, &info, &all_rows)
+        .with_context(|| format!("cannot write {}/report.html", run_dir.display()))?;
+    println!("report: {}", report.display());
     println!("results: {}", run_dir.display());
     if interrupted {
         eprintln!(

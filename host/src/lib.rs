@@ -26,6 +26,7 @@ pub mod measure;
 pub mod analyze;
 pub mod event;
 pub mod report;
+pub mod html;
 pub mod plot;
 pub mod conformance;
 pub mod effects;

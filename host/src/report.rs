@@ -251,7 +251,8 @@ impl FileReporter {
 }
 
 /// The complete rows of a `measurements.jsonl`. A torn last line (the host was killed while
-/// writing it) is cut off the file, so that appending continues from a clean end.
+/// writing it: no newline yet) is cut off the file, so that appending continues from a clean
+/// end. A complete line that is not a row is an error, and the file is left as it is.
 pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
     let data = match std::fs::read(path) {
         Ok(d) => d,
@@ -259,22 +260,25 @@ pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
         Err(e) => return Err(e),
     };
     let mut rows = Vec::new();
-    let mut good_end = 0;
     let mut start = 0;
     while let Some(nl) = data[start..].iter().position(|&b| b == b'\n') {
         let line = &data[start..start + nl];
         match serde_json::from_slice::<Row>(line) {
             Ok(row) => rows.push(row),
-            Err(_) => break,
+            Err(e) => {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::InvalidData,
+                    format!("{} line {}: {e}", path.display(), rows.len() + 1),
+                ))
+            }
         }
         start += nl + 1;
-        good_end = start;
     }
-    if good_end < data.len() {
+    if start < data.len() {
         File::options()
             .write(true)
             .open(path)?
-            .set_len(good_end as u64)?;
+            .set_len(start as u64)?;
     }
     Ok(rows)
 }
@@ -990,6 +994,61 @@ impl Default for TerminalReporter {
 }
 
 /// The summary table: one line per job.
+/// One result table: a short title, the caption the terminal prints above it (empty for the
+/// render summary), and the table.
+pub struct ResultTable {
+    /// Short title (`Render suite`, `What accuracy costs`, ...).
+    pub title: &'static str,
+    /// What the table shows.
+    pub caption: String,
+    /// The table.
+    pub table: comfy_table::Table,
+}
+
+/// The result tables of a run's rows, in the order the terminal prints them and
+/// `report.html` shows them.
+pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
+    let mut out = Vec::new();
+    let mut add = |title, caption: &str, table| {
+        out.push(ResultTable {
+            title,
+            caption: caption.to_string(),
+            table,
+        })
+    };
+    let render: Vec<Row> = rows
+        .iter()
+        .filter(|r| r.label.suite == "render")
+        .cloned()
+        .collect();
+    if !render.is_empty() {
+        add("Render suite", "", summary_table(&render));
+    }
+    let has = |suite: &str| rows.iter().any(|r| r.label.suite == suite);
+    if has("sweep") {
+        add("What accuracy costs", "what accuracy costs: each knob setting (others at defaults), means over the scenes; * = Pareto front (nothing both faster and more accurate)", sweep_table(&sweep_points(rows)));
+    }
+    if has("tessellate") {
+        add(
+            "Tessellation",
+            "tessellation (parse and lowering are timed apart, see tessellation.csv)",
+            tessellation_table(rows),
+        );
+    }
+    if has("scaling") {
+        add(
+            "Scaling",
+            "scaling: tessellation time against primitive count (lines fitted to the median times)",
+            fits_table(rows),
+        );
+    }
+    if has("tolerance") {
+        add("Tolerance sweep", "tolerance sweep: what accuracy costs (error = largest distance between a fill's mesh outline and its true outline, path units)", tolerance_table(rows));
+    }
+    out
+}
+
+/// The render summary: one line per (renderer, scene).
 pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
@@ -1297,31 +1356,11 @@ impl Reporter for TerminalReporter {
                     }
                     return;
                 }
-                let render: Vec<Row> = rows
-                    .iter()
-                    .filter(|r| r.label.suite == "render")
-                    .cloned()
-                    .collect();
-                if !render.is_empty() {
-                    println!("{}", summary_table(&render));
-                }
-                if rows.iter().any(|r| r.label.suite == "sweep") {
-                    println!("what accuracy costs: each knob setting (others at defaults), means over the scenes; * = Pareto front (nothing both faster and more accurate)");
-                    println!("{}", sweep_table(&sweep_points(rows)));
-                }
-                if rows.iter().any(|r| r.label.suite == "tessellate") {
-                    println!(
-                        "tessellation (parse and lowering are timed apart, see tessellation.csv)"
-                    );
-                    println!("{}", tessellation_table(rows));
-                }
-                if rows.iter().any(|r| r.label.suite == "scaling") {
-                    println!("scaling: tessellation time against primitive count (lines fitted to the median times)");
-                    println!("{}", fits_table(rows));
-                }
-                if rows.iter().any(|r| r.label.suite == "tolerance") {
-                    println!("tolerance sweep: what accuracy costs (error = largest distance between a fill's mesh outline and its true outline, path units)");
-                    println!("{}", tolerance_table(rows));
+                for t in result_tables(rows) {
+                    if !t.caption.is_empty() {
+                        println!("{}", t.caption);
+                    }
+                    println!("{}", t.table);
                 }
                 for line in status_counts(rows) {
                     println!("{line}");
@@ -1381,6 +1420,35 @@ mod tests {
             });
         }
         r
+    }
+
+    #[test]
+    fn regression_a_perfect_image_row_reads_back_and_the_file_is_kept() {
+        // A frame identical to its reference has an infinite PSNR, written as JSON `null`; it
+        // used to fail to parse, and `read_rows` then cut that row and every later one off
+        // the file.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("measurements.jsonl");
+        let mut perfect = row("a", "perfect.svg", true, 1.0, 0.0);
+        perfect.accuracy.as_mut().unwrap().psnr = f64::INFINITY;
+        let later = row("a", "later.svg", true, 2.0, 1.0);
+        let text = format!(
+            "{}\n{}\n",
+            serde_json::to_string(&perfect).unwrap(),
+            serde_json::to_string(&later).unwrap()
+        );
+        std::fs::write(&path, format!("{text}{{\"torn")).unwrap();
+        let rows = read_rows(&path).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert!(rows[0].accuracy.as_ref().unwrap().psnr.is_infinite());
+        // Only the torn tail is cut.
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+        // A complete line that is not a row is an error, and nothing is cut.
+        let bad = format!("{text}not a row\n");
+        std::fs::write(&path, &bad).unwrap();
+        let e = read_rows(&path).unwrap_err();
+        assert!(e.to_string().contains("line 3"), "{e}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), bad);
     }
 
     #[test]

@@ -31,7 +31,9 @@ pub struct ImageDiff {
     pub pixels: usize,
     /// Mean absolute error per channel, 0..=255.
     pub mae: f64,
-    /// Peak signal-to-noise ratio in dB (infinite for identical images).
+    /// Peak signal-to-noise ratio in dB (infinite for identical images; JSON has no infinity,
+    /// so it is written as `null` and read back as infinite).
+    #[serde(deserialize_with = "null_as_infinity")]
     pub psnr: f64,
     /// Largest difference in any channel.
     pub max_channel: u8,
@@ -41,6 +43,11 @@ pub struct ImageDiff {
     pub differing_share: f64,
     /// The threshold used for `differing` (resvg's own rule is 1).
     pub threshold: u8,
+}
+
+/// Reads a number, or `null` (how serde_json writes a non-finite one) as +infinity.
+fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
 }
 
 impl ImageDiff {
@@ -168,6 +175,9 @@ mod tests {
             (12, 0.0, 0, 0)
         );
         assert!(d.psnr.is_infinite());
+        // Through JSON and back (a row of measurements.jsonl).
+        let back: ImageDiff = serde_json::from_str(&serde_json::to_string(&d).unwrap()).unwrap();
+        assert!(back.psnr.is_infinite() && back.mae == d.mae);
     }
 
     #[test]

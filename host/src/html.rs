@@ -1,0 +1,235 @@
+//! `report.html`: one self-contained page per run (no external files, no scripts): what ran
+//! where, the result tables the terminal prints, the plots inline, and the images (each
+//! output beside its diff against the reference) embedded as data URIs.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use base64::Engine as _;
+
+use crate::measure::Row;
+use crate::report::RunInfo;
+
+/// Text made safe for HTML element content and attribute values.
+fn esc(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A comfy table as an HTML table (its header and cells, as text).
+fn table_html(t: &comfy_table::Table) -> String {
+    let mut out = String::from("<table>\n");
+    if let Some(h) = t.header() {
+        out += "<tr>";
+        for c in h.cell_iter() {
+            let _ = write!(out, "<th>{}</th>", esc(&c.content()));
+        }
+        out += "</tr>\n";
+    }
+    for r in t.row_iter() {
+        out += "<tr>";
+        for c in r.cell_iter() {
+            let _ = write!(out, "<td>{}</td>", esc(&c.content()));
+        }
+        out += "</tr>\n";
+    }
+    out + "</table>\n"
+}
+
+/// A list of key/value pairs as a two-column table.
+fn pairs_html(pairs: &[(&str, String)]) -> String {
+    let mut out = String::from("<table class=\"kv\">\n");
+    for (k, v) in pairs {
+        let _ = writeln!(out, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(v));
+    }
+    out + "</table>\n"
+}
+
+fn png_data_uri(path: &Path) -> Option<String> {
+    let bytes = std::fs::read(path).ok()?;
+    Some(format!(
+        "data:image/png;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(bytes)
+    ))
+}
+
+const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:2em;color:#222}\
+h1{font-size:1.5em}h2{font-size:1.2em;margin-top:2em;border-bottom:1px solid #ccc}\
+table{border-collapse:collapse;margin:.5em 0}th,td{border:1px solid #ddd;padding:2px 6px;\
+text-align:left;font-variant-numeric:tabular-nums}th{background:#f4f4f4}\
+.kv th{width:12em}figure{display:inline-block;margin:.5em;vertical-align:top}\
+figure.out img{width:384px}figure.diff img{width:1152px}summary{cursor:pointer}\
+figure img{max-width:100%;border:1px solid #ddd;background:\
+repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
+figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;height:auto}\
+.bad{color:#a00}";
+
+/// Writes `report.html` into `run_dir`; returns its path.
+pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Result<PathBuf> {
+    let mut h = String::new();
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>vgpu-bench run {id}</title><style>{STYLE}</style></head><body>\n\
+         <h1>vgpu-bench run {id}</h1>\n",
+        id = esc(&info.run_id)
+    );
+    let m = &info.machine;
+    h += &pairs_html(&[
+        ("state", info.state.clone()),
+        ("started", info.started.clone()),
+        (
+            "finished",
+            info.finished.clone().unwrap_or_else(|| "-".into()),
+        ),
+        (
+            "host",
+            format!(
+                "{} (plugin-api {}){}",
+                info.host_version,
+                info.abi_version,
+                info.git_revision
+                    .as_ref()
+                    .map(|r| format!(", git {r}"))
+                    .unwrap_or_default()
+            ),
+        ),
+        ("command", info.command.join(" ")),
+        (
+            "machine",
+            format!(
+                "{}, {} logical CPUs, {:.1} GiB, {} (kernel {})",
+                m.cpu,
+                m.logical_cpus,
+                m.memory_bytes as f64 / (1u64 << 30) as f64,
+                m.os,
+                m.kernel
+            ),
+        ),
+    ]);
+
+    h += "<h2>Plugins</h2>\n<table><tr><th>name</th><th>role</th><th>version</th><th>kind</th>\
+          <th>input</th><th>device</th><th>file</th></tr>\n";
+    for p in &info.plugins {
+        let device: Vec<String> = p.device.iter().map(|(k, v)| format!("{k}: {v}")).collect();
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            esc(&p.name),
+            esc(&p.role),
+            esc(&p.version),
+            esc(&p.kind),
+            esc(&p.input),
+            esc(&device.join(", ")),
+            esc(&p.path.display().to_string())
+        );
+    }
+    h += "</table>\n";
+    h += "<p>";
+    for line in crate::report::status_counts(rows) {
+        let _ = write!(h, "{}<br>", esc(&line));
+    }
+    h += "</p>\n";
+
+    for t in crate::report::result_tables(rows) {
+        let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));
+        if !t.caption.is_empty() {
+            let _ = writeln!(h, "<p>{}</p>", esc(&t.caption));
+        }
+        h += &table_html(&t.table);
+    }
+
+    let failed: Vec<&Row> = rows.iter().filter(|r| !r.is_ok()).collect();
+    if !failed.is_empty() {
+        let mut kinds: std::collections::BTreeMap<&str, usize> = Default::default();
+        for r in &failed {
+            *kinds.entry(r.status_kind.as_str()).or_default() += 1;
+        }
+        let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
+        let _ = write!(
+            h,
+            "<h2>Not measured</h2>\n<details><summary>{} jobs: {}</summary>\n\
+             <table><tr><th>plugin</th><th>scene</th><th>suite</th><th>status</th></tr>\n",
+            failed.len(),
+            esc(&kinds.join(", "))
+        );
+        for r in failed {
+            let _ = writeln!(
+                h,
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"bad\">{}</td></tr>",
+                esc(&r.label.plugin),
+                esc(&r.label.scene),
+                esc(&r.label.suite),
+                esc(&r.status)
+            );
+        }
+        h += "</table></details>\n";
+    }
+
+    let mut plots: Vec<PathBuf> = std::fs::read_dir(run_dir.join("plots"))
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+                .collect()
+        })
+        .unwrap_or_default();
+    plots.sort();
+    if !plots.is_empty() {
+        h += "<h2>Plots</h2>\n";
+        for p in plots {
+            if let Ok(svg) = std::fs::read_to_string(&p) {
+                // The plots are the host's own SVG; the XML declaration is not allowed inline.
+                let body = svg.find("<svg").map(|i| &svg[i..]).unwrap_or("");
+                let _ = writeln!(h, "<div class=\"plot\">{body}</div>");
+            }
+        }
+    }
+
+    let images: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.label.suite == "render" && r.image.is_some())
+        .collect();
+    if !images.is_empty() {
+        h += "<h2>Images</h2>\n<p>The last frame of each render job; where the host wrote one, \
+              the diff against the reference (reference | red: a channel more than 1 off, grey: \
+              less | output) instead.</p>\n";
+        for r in images {
+            let rel = r.image.as_deref().expect("filtered");
+            let out = run_dir.join(rel);
+            let diff = out.with_extension("diff.png");
+            let (shown, class) = if diff.is_file() {
+                (&diff, "diff")
+            } else {
+                (&out, "out")
+            };
+            let Some(uri) = png_data_uri(shown) else {
+                continue;
+            };
+            let error = r
+                .accuracy
+                .as_ref()
+                .map(|a| format!(", {:.3}% mean error", a.mae_fraction() * 100.0))
+                .unwrap_or_default();
+            let _ = writeln!(
+                h,
+                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{alt}\"><figcaption>{alt}{error}</figcaption></figure>",
+                alt = esc(&format!("{} / {}", r.label.plugin, r.label.scene)),
+                error = esc(&error)
+            );
+        }
+    }
+    h += "</body></html>\n";
+    let path = run_dir.join("report.html");
+    std::fs::write(&path, h)?;
+    Ok(path)
+}
