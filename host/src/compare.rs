@@ -226,9 +226,7 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         .filter(|t| all || t.verdict != Verdict::Unchanged)
         .collect();
     if !shown.is_empty() {
-        let mut t = comfy_table::Table::new();
-        t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
-        t.set_header([
+        let mut t = crate::report::table(&[
             "job",
             "metric",
             "old ms",

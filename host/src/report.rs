@@ -1108,7 +1108,8 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
     t
 }
 
-fn table(header: &[&str]) -> comfy_table::Table {
+/// An empty table in the house preset with `header`.
+pub fn table(header: &[&str]) -> comfy_table::Table {
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
     t.set_header(header.iter().copied());
