@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 
 /// Horizontal grouped bars: for each category, each renderer's pass count (strict and
@@ -84,6 +85,24 @@ pub fn conformance_chart(
 /// A point of the accuracy-cost chart: (time ms, error %, on the Pareto front, label).
 pub type CostPoint = (f64, f64, bool, String);
 
+/// Ticks for a log axis over `lo..hi`: 1, 2, 5 times each power of ten inside it, or every
+/// integer multiple when that gives fewer than three (a narrow range).
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let ticks = |mantissas: &[f64]| -> Vec<f64> {
+        let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+        (e0..=e1)
+            .flat_map(|e| mantissas.iter().map(move |m| m * 10f64.powi(e)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
+    };
+    let coarse = ticks(&[1.0, 2.0, 5.0]);
+    if coarse.len() >= 3 {
+        coarse
+    } else {
+        ticks(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+    }
+}
+
 /// Error against time, log-log, one line per renderer (points in knob order), Pareto points
 /// ringed.
 pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> Result<(), String> {
@@ -113,12 +132,23 @@ pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> 
         .x_label_area_size(40)
         .y_label_area_size(60)
         .build_cartesian_2d(
-            (x0 * 0.8..x1 * 1.25).log_scale(),
-            (y0 * 0.8..y1 * 1.25).log_scale(),
+            (x0 * 0.8..x1 * 1.25)
+                .log_scale()
+                .with_key_points(log_ticks(x0 * 0.8, x1 * 1.25)),
+            (y0 * 0.8..y1 * 1.25)
+                .log_scale()
+                .with_key_points(log_ticks(y0 * 0.8, y1 * 1.25)),
         )
         .map_err(|e| e.to_string())?;
+    // Enough digits to tell the 1-2-5 ticks apart.
+    let label = |v: &f64| {
+        let digits = (1 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.digits$}")
+    };
     chart
         .configure_mesh()
+        .x_label_formatter(&label)
+        .y_label_formatter(&label)
         .x_desc("wet frame median (ms)")
         .y_desc("mean absolute error vs reference (% of full scale)")
         .draw()
@@ -164,4 +194,55 @@ pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> 
         .draw()
         .map_err(|e| e.to_string())?;
     root.present().map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn log_ticks_are_one_two_five_or_denser_when_narrow() {
+        assert_eq!(log_ticks(0.15, 1.1), vec![0.2, 0.5, 1.0]);
+        assert_eq!(log_ticks(3.0, 100.0), vec![5.0, 10.0, 20.0, 50.0, 100.0]);
+        assert_eq!(log_ticks(2.5, 4.5), vec![3.0, 4.0]);
+    }
+
+    #[test]
+    fn accuracy_cost_chart_labels_axes_within_one_decade() {
+        // Errors between 0.18% and 0.9% and times between 4 and 80 ms: the y range lies
+        // inside one decade, which used to get a single label.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("cost.svg");
+        let series = vec![
+            (
+                "resvg".to_string(),
+                vec![
+                    (3.97, 0.81, true, "anti_alias=off".to_string()),
+                    (7.36, 0.19, true, "anti_alias=on".to_string()),
+                ],
+            ),
+            (
+                "wgpu-tess".to_string(),
+                vec![
+                    (23.3, 0.88, true, "msaa=1".into()),
+                    (65.2, 0.41, true, "tolerance=0.001".into()),
+                ],
+            ),
+        ];
+        accuracy_cost_chart(&path, &series).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let labels: Vec<&str> = svg
+            .split("<text")
+            .filter_map(|t| t.split('>').nth(1))
+            .filter_map(|t| t.split('<').next())
+            .map(str::trim)
+            .filter(|t| t.parse::<f64>().is_ok())
+            .collect();
+        let ys: Vec<f64> = labels
+            .iter()
+            .map(|t| t.parse().unwrap())
+            .filter(|v| (0.1..1.2).contains(v))
+            .collect();
+        assert!(ys.len() >= 3, "y labels {labels:?}");
+    }
 }
