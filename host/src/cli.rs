@@ -1457,14 +1457,10 @@ pub fn create_run_dir(out: &Path) -> Result<(String, PathBuf)> {
 }
 
 /// Reads `run.json` of a run folder.
-fn read_run_info(dir: &Path) -> Result<RunInfo> {
-    RunInfo::read(dir)
-}
-
 fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     let resumed = match &given.resume {
         Some(dir) => {
-            let info = read_run_info(dir)?;
+            let info = RunInfo::read(dir)?;
             let mut args: RunArgs = serde_json::from_value(info.args.clone())
                 .with_context(|| format!("{}: run.json has no usable options", dir.display()))?;
             // The same plugin files as before, whatever the search path says now.

@@ -194,10 +194,16 @@ impl FileReporter {
                 std::fs::create_dir_all(&dir)?;
                 let path = dir.join(format!("{}.csv", s.monitor));
                 // A resumed run appends under the header it already has.
-                let existing = std::fs::read_to_string(&path).ok().and_then(|t| {
-                    t.lines()
-                        .next()
-                        .map(|h| h.split(',').skip(5).map(str::to_string).collect::<Vec<_>>())
+                let existing = File::open(&path).ok().and_then(|f| {
+                    use std::io::BufRead;
+                    let header = std::io::BufReader::new(f).lines().next()?.ok()?;
+                    Some(
+                        header
+                            .split(',')
+                            .skip(5)
+                            .map(str::to_string)
+                            .collect::<Vec<_>>(),
+                    )
                 });
                 let file = File::options().create(true).append(true).open(&path)?;
                 let mut w = csv::WriterBuilder::new().flexible(true).from_writer(file);
