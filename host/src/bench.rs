@@ -168,6 +168,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         warmup: 5,
         wet: args.frames.max(1),
         readback: 1,
+        budget_ms: 0,
     };
     println!(
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",

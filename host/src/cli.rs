@@ -193,6 +193,10 @@ pub struct RunArgs {
     /// Frames rendered and discarded before the wet samples.
     #[arg(long, default_value_t = 5)]
     pub warmup: usize,
+    /// Seconds a render job may spend sampling after its cold frame before it stops early
+    /// (keeping at least 3 dry and 5 wet samples); 0: take every sample asked for.
+    #[arg(long, default_value_t = 10.0, value_name = "S")]
+    pub job_budget: f64,
     /// Longest side of the output in pixels.
     #[arg(long, default_value_t = 512)]
     pub size: u32,
@@ -244,6 +248,17 @@ pub struct RunArgs {
     #[arg(long, value_name = "RUN_DIR")]
     #[serde(skip)]
     pub resume: Option<PathBuf>,
+}
+
+impl RunArgs {
+    /// `--job-budget` in milliseconds (0: none; negative or NaN read as none).
+    fn job_budget_ms(&self) -> u64 {
+        if self.job_budget.is_finite() && self.job_budget > 0.0 {
+            (self.job_budget * 1000.0).round() as u64
+        } else {
+            0
+        }
+    }
 }
 
 /// Which suites a run has.
@@ -710,6 +725,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
             warmup: 0,
             wet: 1,
             readback: 1,
+            budget_ms: 0,
         },
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
@@ -865,6 +881,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         warmup: 3,
         wet: args.frames.max(1),
         readback: 1,
+        budget_ms: 0,
     };
     let mut jobs = Vec::new();
     for round in 0..args.rounds.max(1) {
@@ -1003,6 +1020,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         warmup: 1,
         wet: 3,
         readback: 1,
+        budget_ms: 0,
     };
     let mut jobs: Vec<plan::Job> = Vec::new();
     let case_idx: Vec<usize> = (0..cases).collect();
@@ -1576,6 +1594,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                             warmup: args.warmup.min(2),
                             wet: args.frames.clamp(1, 10),
                             readback: 1,
+                            budget_ms: args.job_budget_ms(),
                         });
                         job.label.setting = Some(format!("{}={value}", spec.name));
                         planned.push(job);
@@ -1709,6 +1728,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             warmup: args.warmup,
             wet: args.frames.max(1),
             readback: 5,
+            budget_ms: args.job_budget_ms(),
         },
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: args.scenes.init_options(),

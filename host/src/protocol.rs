@@ -31,6 +31,11 @@ pub struct SampleCounts {
     pub wet: usize,
     /// Readback samples.
     pub readback: usize,
+    /// Once this many milliseconds have passed since the cold frame, sampling stops early
+    /// (keeping at least 3 dry and 5 wet samples), so that a renderer taking a second per
+    /// frame (vello on a software adapter) costs seconds, not its timeout; 0: no limit.
+    #[serde(default)]
+    pub budget_ms: u64,
 }
 
 impl Default for SampleCounts {
@@ -40,6 +45,7 @@ impl Default for SampleCounts {
             warmup: 5,
             wet: 50,
             readback: 5,
+            budget_ms: 0,
         }
     }
 }

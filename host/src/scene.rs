@@ -651,7 +651,17 @@ impl Lowerer {
         let Some(mut pixmap) = resvg::tiny_skia::Pixmap::new(bbox.width(), bbox.height()) else {
             return;
         };
-        if resvg::render_node(&node, usvg::Transform::identity(), &mut pixmap.as_mut()).is_none() {
+        // The pixmap's pixel (0, 0) is the bbox's corner: draw with translate(-bbox) * abs.
+        // render_node applies `transform * translate(-layer bbox)` to the image's own space,
+        // so hand it that product times translate(layer bbox).
+        let layer = node
+            .abs_layer_bounding_box()
+            .map(|b| (b.x(), b.y()))
+            .unwrap_or((0.0, 0.0));
+        let transform = usvg::Transform::from_translate(-(bbox.x() as f32), -(bbox.y() as f32))
+            .pre_concat(img.abs_transform())
+            .pre_translate(layer.0, layer.1);
+        if resvg::render_node(&node, transform, &mut pixmap.as_mut()).is_none() {
             return;
         }
         let mut rgba8 = pixmap.take();

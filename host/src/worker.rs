@@ -234,10 +234,18 @@ pub fn render_job(
     drop(g);
 
     let n = job.samples;
+    // The job's sampling budget, counted from the end of the cold frame.
+    let started = Instant::now();
+    let over = |share: u32| {
+        n.budget_ms > 0 && started.elapsed().as_millis() as u64 > n.budget_ms / share as u64
+    };
     let mut dry_ns = Vec::with_capacity(n.dry);
     let mut prepare_ns = Vec::with_capacity(n.dry);
     stage(Stage::Prepare);
     for i in 0..n.dry {
+        if i >= 3 && over(3) {
+            break;
+        }
         trace::mark(&format!("{plugin}/{scene_name}/dry sample {i}"));
         let g = span("prepare");
         let t0 = Instant::now();
@@ -255,11 +263,17 @@ pub fn render_job(
     }
     stage(Stage::Render);
     for _ in 0..n.warmup {
+        if over(2) {
+            break;
+        }
         let _g = span("render (warm-up)");
         check(Stage::Render, r.render())?;
     }
     let mut wet_ns = Vec::with_capacity(n.wet);
     for i in 0..n.wet {
+        if i >= 5 && over(1) {
+            break;
+        }
         trace::mark(&format!("{plugin}/{scene_name}/wet sample {i}"));
         let g = span("render");
         let t = Instant::now();

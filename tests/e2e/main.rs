@@ -16,3 +16,4 @@ mod report;
 mod run;
 mod stability;
 mod tessellation;
+mod vello;

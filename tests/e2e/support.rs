@@ -34,6 +34,8 @@ pub fn ensure_plugins() {
             "libvgpu_lyon.so",
             "libvgpu_libtess2.so",
             "libvgpu_wgpu_tess.so",
+            "libvgpu_vello.so",
+            "libvgpu_vello_cpu.so",
             "libvgpu_pressure.so",
             "libvgpu_fixture_nvtx_inject.so",
         ];
