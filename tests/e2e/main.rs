@@ -12,6 +12,7 @@ mod list;
 mod monitors;
 mod nvtx;
 mod overhead;
+mod pathfinder;
 mod report;
 mod run;
 mod stability;

@@ -138,7 +138,7 @@ fn unknown_plugin_names_the_known_ones() {
     assert_eq!(run.code(), Some(1));
     assert!(
         run.stderr()
-            .contains("plugin `nope` not found (known plugins: libtess2, lyon, resvg, vello, vello-cpu, wgpu-tess)"),
+            .contains("plugin `nope` not found (known plugins: libtess2, lyon, pathfinder, resvg, vello, vello-cpu, wgpu-tess)"),
         "{}",
         run.stderr()
     );

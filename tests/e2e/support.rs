@@ -36,6 +36,7 @@ pub fn ensure_plugins() {
             "libvgpu_wgpu_tess.so",
             "libvgpu_vello.so",
             "libvgpu_vello_cpu.so",
+            "libvgpu_pathfinder.so",
             "libvgpu_pressure.so",
             "libvgpu_fixture_nvtx_inject.so",
         ];
