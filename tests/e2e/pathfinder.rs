@@ -24,6 +24,10 @@ const SKEWED: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="128" hei
 /// plugin does not declare radial gradients.
 const RADIAL: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><defs><radialGradient id="r"><stop offset="0" stop-color="#fff"/><stop offset="1" stop-color="#000"/></radialGradient></defs><g transform="scale(1 0.5)"><rect width="64" height="128" fill="url(#r)"/></g></svg>"##;
 
+/// A subpath of a single point (resvg's `shapes/path/M-L-M.svg`): Pathfinder 0.5's tiler
+/// panicked on it.
+const TRAILING_MOVE: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><path d="M 8 8 L 56 56 M 60 60" fill="none" stroke="#000" stroke-width="4"/><path d="M 8 56 L 56 56 L 32 8 Z M 60 4" fill="#08c"/></svg>"##;
+
 fn run(scenes: &Path, env: Option<(&str, &str)>) -> Vec<serde_json::Value> {
     let out = tempfile::tempdir().unwrap().keep();
     let args = [
@@ -83,6 +87,7 @@ fn pathfinder_matches_the_reference_and_refuses_what_it_lacks() {
         &[
             ("skewed.svg", SKEWED.as_bytes()),
             ("radial.svg", RADIAL.as_bytes()),
+            ("trailing-move.svg", TRAILING_MOVE.as_bytes()),
         ],
     );
     let rows = run(dir.path(), None);
@@ -92,7 +97,12 @@ fn pathfinder_matches_the_reference_and_refuses_what_it_lacks() {
         eprintln!("skipped: pathfinder has no GL driver here ({status})");
         return;
     }
-    for scene in ["shapes.svg", "strokes.svg", "skewed.svg"] {
+    for scene in [
+        "shapes.svg",
+        "strokes.svg",
+        "skewed.svg",
+        "trailing-move.svg",
+    ] {
         let r = row(&rows, "pathfinder", scene);
         assert_eq!(r["status"], "ok", "{scene}: {r}");
         let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;

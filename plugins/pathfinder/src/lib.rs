@@ -249,17 +249,23 @@ fn transform(t: &api::Transform) -> Transform2F {
     }
 }
 
-/// A Pathfinder outline from kurbo path elements.
+/// A Pathfinder outline from kurbo path elements. Contours of a single point are dropped:
+/// Pathfinder 0.5 panics on them (an index of -1 in its tiler; resvg's `M-L-M` test), and
+/// they enclose nothing (a zero-length subpath's round or square cap is lost).
 fn outline_from(elements: impl IntoIterator<Item = PathEl>) -> Outline {
     let v = |p: kurbo::Point| Vector2F::new(p.x as f32, p.y as f32);
     let mut out = Outline::new();
     let mut contour = Contour::new();
+    let flush = |c: &mut Contour, out: &mut Outline| {
+        let c = std::mem::replace(c, Contour::new());
+        if c.len() >= 2 {
+            out.push_contour(c);
+        }
+    };
     for el in elements {
         match el {
             PathEl::MoveTo(p) => {
-                if !contour.is_empty() {
-                    out.push_contour(std::mem::replace(&mut contour, Contour::new()));
-                }
+                flush(&mut contour, &mut out);
                 contour.push_endpoint(v(p));
             }
             PathEl::LineTo(p) => contour.push_endpoint(v(p)),
@@ -268,9 +274,7 @@ fn outline_from(elements: impl IntoIterator<Item = PathEl>) -> Outline {
             PathEl::ClosePath => contour.close(),
         }
     }
-    if !contour.is_empty() {
-        out.push_contour(contour);
-    }
+    flush(&mut contour, &mut out);
     out
 }
 

@@ -126,8 +126,7 @@ struct Prepared {
     composite_binds: Vec<wgpu::BindGroup>,
     targets: Vec<Target>,
     passes: Vec<Pass>,
-    readback: wgpu::Buffer,
-    padded_row: u32,
+    readback: vgpu_wgpu_common::Readback,
     counters: Vec<(&'static str, f64)>,
     frames: u64,
 }
@@ -194,38 +193,13 @@ fn supported_features() -> Features {
 
 impl Gpu {
     fn new(options: &InitOptions) -> Result<(Gpu, Vec<Property>), PluginError> {
-        let wanted = options
-            .properties
-            .iter()
-            .find(|p| p.key.as_str() == "backend")
-            .map(|p| wgpu::Backends::from_comma_list(p.value.as_str()));
-        let backends = wgpu::Backends::from_env()
-            .or(wanted)
-            .unwrap_or(wgpu::Backends::all());
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends,
-            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
-        });
-        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter: false,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-        .map_err(|e| {
-            PluginError::device(format!(
-                "no GPU adapter found ({e}); on a headless machine install mesa-vulkan-drivers for a software one"
-            ))
-        })?;
-        let info = adapter.get_info();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("wgpu-tess"),
-            required_features: wgpu::Features::empty(),
-            required_limits: wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits()),
-            ..Default::default()
-        }))
-        .map_err(|e| {
-            PluginError::device(format!("cannot create a device on {}: {e}", info.name))
+        let vgpu_wgpu_common::Gpu {
+            adapter,
+            device,
+            queue,
+            properties: props,
+        } = vgpu_wgpu_common::Gpu::open(options, "wgpu-tess", |a| {
+            wgpu::Limits::downlevel_defaults().using_resolution(a.limits())
         })?;
         let fill_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("fill"),
@@ -275,17 +249,6 @@ impl Gpu {
                 entry(3, fs, uniform),
             ],
         });
-        let props = vec![
-            Property::new("adapter", info.name.clone()),
-            Property::new("backend", format!("{:?}", info.backend)),
-            Property::new(
-                "driver",
-                format!("{} {}", info.driver, info.driver_info)
-                    .trim()
-                    .to_string(),
-            ),
-            Property::new("device_type", format!("{:?}", info.device_type)),
-        ];
         Ok((
             Gpu {
                 device,
@@ -963,14 +926,7 @@ impl RendererPlugin for WgpuTess {
             gpu.composite_pipeline(msaa);
         }
         gpu.fill_pipeline(msaa);
-        let padded_row = (width * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
-            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let readback = gpu.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded_row as u64 * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
+        let readback = vgpu_wgpu_common::Readback::new(&gpu.device, width, height);
         let draw_calls: usize = b.passes.iter().map(|p| p.items.len()).sum();
         let counters = vec![
             ("triangles", b.triangles as f64),
@@ -994,7 +950,6 @@ impl RendererPlugin for WgpuTess {
             targets,
             passes: b.passes,
             readback,
-            padded_row,
             counters,
             frames: 0,
         });
@@ -1061,12 +1016,7 @@ impl RendererPlugin for WgpuTess {
             }
         }
         gpu.queue.submit([enc.finish()]);
-        gpu.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| PluginError::device(format!("waiting for the GPU: {e}")))?;
+        vgpu_wgpu_common::wait(&gpu.device)?;
         f.frames += 1;
         Ok(())
     }
@@ -1080,53 +1030,9 @@ impl RendererPlugin for WgpuTess {
             .frame
             .as_ref()
             .ok_or_else(|| PluginError::internal("read_pixels before prepare"))?;
-        let mut enc = gpu.device.create_command_encoder(&Default::default());
-        enc.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &f.targets[0].resolve_tex,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &f.readback,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(f.padded_row),
-                    rows_per_image: Some(f.height),
-                },
-            },
-            wgpu::Extent3d {
-                width: f.width,
-                height: f.height,
-                depth_or_array_layers: 1,
-            },
-        );
-        gpu.queue.submit([enc.finish()]);
-        let slice = f.readback.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        gpu.device
-            .poll(wgpu::PollType::Wait {
-                submission_index: None,
-                timeout: None,
-            })
-            .map_err(|e| PluginError::device(format!("waiting for the GPU: {e}")))?;
-        rx.recv()
-            .map_err(|_| PluginError::device("readback was never mapped"))?
-            .map_err(|e| PluginError::device(format!("cannot map the readback buffer: {e}")))?;
-        let mut data = Vec::with_capacity(f.width as usize * f.height as usize * 4);
-        {
-            let view = slice.get_mapped_range().map_err(|e| {
-                PluginError::device(format!("cannot read the readback buffer: {e}"))
-            })?;
-            for row in view.chunks(f.padded_row as usize).take(f.height as usize) {
-                data.extend_from_slice(&row[..f.width as usize * 4]);
-            }
-        }
-        f.readback.unmap();
+        let data = f
+            .readback
+            .read(&gpu.device, &gpu.queue, &f.targets[0].resolve_tex)?;
         Ok(Pixels {
             width: f.width,
             height: f.height,
