@@ -15,6 +15,22 @@ fn list_verbose_shows_features_and_knobs() {
     let out = host(&["list", "-v"], None).ok();
     assert!(out.contains("resvg features: fill:nonzero"), "{out}");
     assert!(out.contains("knob anti_alias = on (on/off)"), "{out}");
+    // The renderers the thesis compared, and their successors, with what they draw.
+    assert!(out.contains("knob aa = area (area/msaa8/msaa16)"), "{out}");
+    assert!(out.contains("knob threads = 0 (0/1/2/4/8)"), "{out}");
+    assert!(out.contains("knob pipeline = u8 (u8/f32)"), "{out}");
+    let features = |name: &str| {
+        out.lines()
+            .find(|l| l.starts_with(&format!("{name} features: ")))
+            .unwrap_or_else(|| panic!("no features line for {name}: {out}"))
+            .to_string()
+    };
+    assert!(features("vello").contains("mask"));
+    assert!(!features("vello").contains("no-anti-alias"));
+    assert!(features("vello-cpu").contains("no-anti-alias"));
+    let pathfinder = features("pathfinder");
+    assert!(pathfinder.contains("paint:linear-gradient") && pathfinder.contains("clip-path"));
+    assert!(!pathfinder.contains("paint:radial-gradient") && !pathfinder.contains("mask"));
 }
 
 fn system_library() -> std::path::PathBuf {
