@@ -52,13 +52,17 @@ pub enum LoadError {
         /// The plugin's plugin-api version.
         found: String,
     },
-    /// A C plugin whose table has another version.
-    #[error("C ABI version mismatch: host reads vgpu_plugin_v1 tables (version {expected}), plugin's table is version {found}")]
+    /// A C plugin whose table has a version this host does not read.
+    #[error("C ABI version mismatch: host reads vgpu_plugin_v1 and vgpu_plugin_v2 tables (versions 1 and 2), plugin's table is version {found}")]
     CAbiMismatch {
-        /// The host's table version.
-        expected: u32,
-        /// The plugin's.
+        /// The plugin's table version.
         found: u32,
+    },
+    /// The library needs a symbol that nothing loaded provides.
+    #[error("unresolved symbol `{symbol}`: the library was linked without one of its libraries (e.g. -lcairo)")]
+    UnresolvedSymbol {
+        /// The symbol the dynamic loader could not bind.
+        symbol: String,
     },
     /// A C plugin whose table is malformed.
     #[error("bad C plugin table: {detail}")]

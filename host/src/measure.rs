@@ -167,6 +167,9 @@ pub struct Row {
     pub wet: Option<Estimate>,
     /// `read_pixels` (ns).
     pub readback: Option<Estimate>,
+    /// The host's BGRA8 to RGBA8 conversion after each readback (ns); not part of `readback`.
+    #[serde(default)]
+    pub convert: Option<Estimate>,
     /// Every wet frame time in order (ns).
     pub frames_ns: Vec<u64>,
     /// Plugin counters.
@@ -299,6 +302,7 @@ impl Row {
             prepare: None,
             wet: None,
             readback: None,
+            convert: None,
             frames_ns: Vec::new(),
             counters: BTreeMap::new(),
             device: BTreeMap::new(),
@@ -356,6 +360,7 @@ impl Row {
         row.prepare = series(&s.prepare_ns);
         row.wet = series(&s.wet_ns);
         row.readback = series(&s.readback_ns);
+        row.convert = series(&s.convert_ns);
         row.frames_ns = s.wet_ns;
         row.counters = s
             .counters

@@ -160,6 +160,9 @@ pub struct RenderSamples {
     pub wet_ns: Vec<u64>,
     /// `read_pixels` samples.
     pub readback_ns: Vec<u64>,
+    /// The host's conversion of each readback to RGBA8 (plugins that hand out BGRA8 only).
+    #[serde(default)]
+    pub convert_ns: Vec<u64>,
     /// Counters after the last frame.
     pub counters: Vec<Counter>,
     /// Adapter and device properties from `init`.
@@ -227,6 +230,10 @@ pub struct Failure {
 /// A reply from a worker.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "reply", rename_all = "snake_case")]
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one reply per job stage, parsed from JSON: boxing the samples buys nothing"
+)]
 pub enum Reply {
     /// The worker loaded its plugin and waits for jobs.
     Ready,

@@ -328,6 +328,7 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "wet_stddev_ms",
         "wet_outliers",
         "readback_median_ms",
+        "convert_median_ms",
         "suite",
         "tess_median_ms",
         "tess_ci_low_ms",
@@ -386,6 +387,7 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 .map(|e| e.outliers.to_string())
                 .unwrap_or_default(),
             opt(r.readback.as_ref().map(|e| e.median)),
+            opt(r.convert.as_ref().map(|e| e.median)),
             r.label.suite.clone(),
             opt(r.tessellate.as_ref().map(|e| e.median)),
             opt(r.tessellate.as_ref().map(|e| e.median_ci_low)),

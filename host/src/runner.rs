@@ -64,11 +64,22 @@ pub fn resident_bytes(pid: u32) -> Option<u64> {
     Some(pages * page.max(1) as u64)
 }
 
-/// What a dead worker's stderr says about its death: a panic message, or a failed allocation.
-pub fn death_note(stderr: &str) -> Option<Status> {
+/// What a dead worker's stderr says about its death: a panic message (Rust's, or a C++
+/// exception's `what()`), or a failed allocation. `how` says how it died, for the message.
+pub fn death_note(stderr: &str, how: &str) -> Option<Status> {
     if stderr.contains("memory allocation of") {
         return Some(Status::OutOfMemory);
     }
+    let panicked = |msg: String| {
+        let msg = if msg.is_empty() {
+            "no message".to_string()
+        } else {
+            msg
+        };
+        Some(Status::Panicked(format!(
+            "{msg} (uncaught: the worker {how})"
+        )))
+    };
     let mut lines = stderr.lines();
     while let Some(line) = lines.next() {
         if line.contains("panicked at") {
@@ -80,21 +91,29 @@ pub fn death_note(stderr: &str) -> Option<Status> {
                         && !l.contains("panicked at")
                 })
                 .collect();
-            let msg = msg.join(" ").trim().to_string();
-            let msg = if msg.is_empty() {
-                "no message".to_string()
-            } else {
-                msg
-            };
-            return Some(Status::Panicked(format!(
-                "{msg} (uncaught: the worker aborted)"
-            )));
+            return panicked(msg.join(" ").trim().to_string());
+        }
+        // libstdc++: "terminate called after throwing an instance of 'T'" then "  what():  m".
+        if let Some(rest) = line.strip_prefix("terminate called after throwing an instance of ") {
+            let ty = rest.trim().trim_matches('\'');
+            let what = lines
+                .next()
+                .and_then(|l| l.trim().strip_prefix("what():"))
+                .map(|w| w.trim().to_string());
+            return panicked(match what {
+                Some(w) => format!("C++ exception {ty}: {w}"),
+                None => format!("C++ exception {ty}"),
+            });
         }
     }
     None
 }
 
 /// A line from a worker, or the end of its output.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one per line of a worker's output, moved once through a channel"
+)]
 enum Line {
     Reply(Reply),
     Garbled(String),
@@ -471,8 +490,14 @@ impl<'a> Runner<'a> {
                 let _ = f.take(1 << 20).read_to_string(&mut text);
             }
         }
-        let refined = match (&status, death_note(&text)) {
-            (Status::Aborted | Status::Crashed(_), Some(note)) => note,
+        let how = match &status {
+            Status::Aborted => "aborted".to_string(),
+            Status::Crashed(sig) => format!("died of {sig}"),
+            Status::Exited(code) => format!("exited {code}"),
+            _ => String::new(),
+        };
+        let refined = match (&status, death_note(&text, &how)) {
+            (Status::Aborted | Status::Crashed(_) | Status::Exited(_), Some(note)) => note,
             _ => status,
         };
         Lost::Died(refined, stage)
@@ -609,5 +634,29 @@ impl<'a> Runner<'a> {
             interrupted,
         });
         (rows, interrupted)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn death_notes_read_rust_panics_and_cpp_exceptions() {
+        let rust = "warning: x\nthread 'main' panicked at src/lib.rs:3:5:\nboom in prepare\nnote: run with `RUST_BACKTRACE=1`\n";
+        assert_eq!(
+            death_note(rust, "exited 1"),
+            Some(Status::Panicked(
+                "boom in prepare (uncaught: the worker exited 1)".into()
+            ))
+        );
+        let cpp = "terminate called after throwing an instance of 'std::runtime_error'\n  what():  no canvas\n";
+        assert_eq!(
+            death_note(cpp, "aborted"),
+            Some(Status::Panicked(
+                "C++ exception std::runtime_error: no canvas (uncaught: the worker aborted)".into()
+            ))
+        );
+        assert_eq!(death_note("all quiet\n", "aborted"), None);
     }
 }

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use abi_stable::std_types::{RResult, RSlice};
-use vgpu_plugin_api::{ErrorKind, Pixels, PluginError, RendererBox, Scene};
+use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
 use crate::protocol::{
@@ -283,12 +283,21 @@ pub fn render_job(
     }
     stage(Stage::Readback);
     let mut readback_ns = Vec::with_capacity(n.readback);
+    let mut convert_ns = Vec::new();
     let mut pixels = None;
     for _ in 0..n.readback.max(1) {
-        let _g = span("readback");
+        let g = span("readback");
         let t = Instant::now();
-        let p = check(Stage::Readback, r.read_pixels())?;
+        let mut p = check(Stage::Readback, r.read_pixels())?;
         readback_ns.push(nanos(t));
+        drop(g);
+        // A plugin's native channel order is not its readback cost: converted apart.
+        let converts = p.format != PixelFormat::RGBA8;
+        let t = Instant::now();
+        to_rgba8(&mut p)?;
+        if converts {
+            convert_ns.push(nanos(t));
+        }
         pixels = Some(p);
     }
     let pixels = pixels.expect("at least one readback");
@@ -322,6 +331,7 @@ pub fn render_job(
         prepare_ns,
         wet_ns,
         readback_ns,
+        convert_ns,
         counters,
         device: device.into_iter().collect(),
         premultiplied: pixels.premultiplied,
@@ -436,6 +446,24 @@ fn read_scene(path: &Path) -> Result<Scene, String> {
         File::open(path).map_err(|e| format!("cannot open scene {}: {e}", path.display()))?;
     bincode::deserialize_from(BufReader::new(file))
         .map_err(|e| format!("cannot read scene {}: {e}", path.display()))
+}
+
+/// Converts a frame to RGBA8 in place (BGRA8: red and blue swapped).
+fn to_rgba8(p: &mut Pixels) -> Result<(), Failure> {
+    match p.format {
+        PixelFormat::RGBA8 => Ok(()),
+        PixelFormat::BGRA8 => {
+            for px in p.data.as_mut_slice().chunks_exact_mut(4) {
+                px.swap(0, 2);
+            }
+            p.format = PixelFormat::RGBA8;
+            Ok(())
+        }
+        other => Err(invalid(
+            Stage::Readback,
+            format!("unknown pixel format {}", other.0),
+        )),
+    }
 }
 
 fn validate_pixels(p: &Pixels, w: u32, h: u32) -> Result<(), Failure> {

@@ -48,8 +48,8 @@ pub use monitor::{
     GuardedMonitor, Monitor, MonitorBox, MonitorInfo, MonitorPlugin, Monitor_TO, Sample,
 };
 pub use renderer::{
-    GuardedRenderer, InitOptions, Pixels, Renderer, RendererBox, RendererInfo, RendererKind,
-    RendererPlugin, Renderer_TO, SceneInput,
+    GuardedRenderer, InitOptions, PixelFormat, Pixels, Renderer, RendererBox, RendererInfo,
+    RendererKind, RendererPlugin, Renderer_TO, SceneInput,
 };
 pub use scene::{
     resolve_resource, BlendMode, ClipPath, ClipShape, Color, Command, Fill, FillRule, Filter,

@@ -89,6 +89,29 @@ pub struct InitOptions {
     pub properties: RVec<Property>,
 }
 
+/// The channel order of [`Pixels::data`].
+#[repr(transparent)]
+#[derive(StableAbi, Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct PixelFormat(pub u8);
+
+impl PixelFormat {
+    /// Red, green, blue, alpha: one byte each.
+    pub const RGBA8: PixelFormat = PixelFormat(0);
+    /// Blue, green, red, alpha (cairo, Skia, Blend2D and Qt's native order on little-endian
+    /// machines). The host converts it to RGBA8 after the timed readback and records the
+    /// conversion apart.
+    pub const BGRA8: PixelFormat = PixelFormat(1);
+
+    /// `rgba8`, `bgra8` or `unknown`.
+    pub fn name(self) -> &'static str {
+        match self {
+            PixelFormat::RGBA8 => "rgba8",
+            PixelFormat::BGRA8 => "bgra8",
+            _ => "unknown",
+        }
+    }
+}
+
 /// A rendered frame read back to the host.
 #[repr(C)]
 #[derive(StableAbi, Clone, Debug, PartialEq)]
@@ -99,7 +122,9 @@ pub struct Pixels {
     pub height: u32,
     /// Whether colour channels are premultiplied by alpha.
     pub premultiplied: bool,
-    /// `width * height * 4` bytes, RGBA8, rows top to bottom, no padding.
+    /// The channel order of `data`.
+    pub format: PixelFormat,
+    /// `width * height * 4` bytes in `format`, rows top to bottom, no padding.
     pub data: RVec<u8>,
 }
 

@@ -75,7 +75,7 @@ fn list_refuses_bad_files_each_with_one_line() {
     let abi = line("libold_abi.so");
     assert!(
         abi.ends_with(
-            "ABI version mismatch: host speaks plugin-api 0.1.0, plugin was built against 0.2.0"
+            "ABI version mismatch: host speaks plugin-api 0.2.0, plugin was built against 0.99.0"
         ),
         "{abi}"
     );

@@ -110,7 +110,7 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
     let info: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
     assert_eq!(info["state"], "complete");
-    assert_eq!(info["abi_version"], "0.1.0");
+    assert_eq!(info["abi_version"], "0.2.0");
     assert!(info["machine"]["logical_cpus"].as_u64().unwrap() >= 1);
     assert!(info["machine"]["timer_resolution_ns"].as_u64().unwrap() >= 1);
     assert_eq!(info["plugins"][0]["name"], "resvg");

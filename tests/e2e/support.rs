@@ -140,7 +140,7 @@ pub fn scene_dir(assets: &[&str], extra: &[(&str, &[u8])]) -> tempfile::TempDir 
 }
 
 /// Builds, once, a copy of the null fixture against plugin-api with its version changed to
-/// 0.2.0: a plugin "built against a different plugin-api version". Cached in target/.
+/// 0.99.0: a plugin "built against a different plugin-api version". Cached in target/.
 pub fn old_abi_plugin() -> PathBuf {
     static BUILT: OnceLock<PathBuf> = OnceLock::new();
     BUILT
@@ -157,7 +157,10 @@ pub fn old_abi_plugin() -> PathBuf {
             }
             let manifest = std::fs::read_to_string(root().join("plugin-api/Cargo.toml")).unwrap();
             let manifest = manifest
-                .replace("version = \"0.1.0\"", "version = \"0.2.0\"")
+                .replace(
+                    &format!("version = \"{}\"", vgpu_plugin_api::ABI_VERSION),
+                    "version = \"0.99.0\"",
+                )
                 .replace("edition.workspace = true", "edition = \"2021\"")
                 .replace("license.workspace = true", "")
                 .replace("[lints]\nworkspace = true", "");

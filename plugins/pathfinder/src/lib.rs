@@ -592,6 +592,7 @@ impl RendererPlugin for Pathfinder {
             width: f.size.x() as u32,
             height: f.size.y() as u32,
             premultiplied: true,
+            format: vgpu_plugin_api::PixelFormat::RGBA8,
             data: data.into(),
         })
     }

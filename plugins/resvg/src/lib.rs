@@ -183,6 +183,7 @@ impl RendererPlugin for ResvgRenderer {
             width: f.pixmap.width(),
             height: f.pixmap.height(),
             premultiplied: true,
+            format: vgpu_plugin_api::PixelFormat::RGBA8,
             data: f.pixmap.data().to_vec().into(),
         })
     }

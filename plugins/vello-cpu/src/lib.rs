@@ -330,6 +330,7 @@ impl RendererPlugin for VelloCpu {
             width: f.pixmap.width() as u32,
             height: f.pixmap.height() as u32,
             premultiplied: true,
+            format: vgpu_plugin_api::PixelFormat::RGBA8,
             data: f.pixmap.data_as_u8_slice().to_vec().into(),
         })
     }

@@ -381,6 +381,7 @@ impl RendererPlugin for Vello {
             width: f.width,
             height: f.height,
             premultiplied: false,
+            format: vgpu_plugin_api::PixelFormat::RGBA8,
             data: data.into(),
         })
     }

@@ -1037,6 +1037,7 @@ impl RendererPlugin for WgpuTess {
             width: f.width,
             height: f.height,
             premultiplied: true,
+            format: vgpu_plugin_api::PixelFormat::RGBA8,
             data: data.into(),
         })
     }
