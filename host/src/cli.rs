@@ -1392,6 +1392,24 @@ fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
     for r in &reg.refused {
         println!("refused: {}: {}", r.path.display(), r.error);
     }
+    let not_built: Vec<_> = crate::discover::system_plugins()
+        .into_iter()
+        .filter(|p| !p.built)
+        .collect();
+    if !not_built.is_empty() {
+        let names: Vec<&str> = not_built.iter().map(|p| p.name.as_str()).collect();
+        let mut apt: Vec<&str> = not_built
+            .iter()
+            .flat_map(|p| p.apt.split_whitespace())
+            .collect();
+        apt.sort();
+        apt.dedup();
+        println!(
+            "not built: {} (apt-get install -y {}, then host/contrib/build-system-plugins.sh; see README, More renderers)",
+            names.join(", "),
+            apt.join(" ")
+        );
+    }
     Ok(())
 }
 

@@ -44,6 +44,48 @@ pub struct DiscoverOptions {
     pub files: Vec<PathBuf>,
 }
 
+/// A renderer of the workspace built from system packages (`plugins/<dir>/plugin.conf`,
+/// compiled by `host/contrib/build-system-plugins.sh` into `plugins/libvgpu_<name>.so`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SystemPlugin {
+    /// The plugin's name.
+    pub name: String,
+    /// The Debian packages it needs (its `apt` line).
+    pub apt: String,
+    /// Whether its library is in `plugins/`.
+    pub built: bool,
+}
+
+/// The system-package renderers of the workspace, by name.
+pub fn system_plugins() -> Vec<SystemPlugin> {
+    let Some(root) = workspace_root() else {
+        return vec![];
+    };
+    let plugins = root.join("plugins");
+    let Ok(entries) = std::fs::read_dir(&plugins) else {
+        return vec![];
+    };
+    let mut out: Vec<SystemPlugin> = entries
+        .filter_map(|e| std::fs::read_to_string(e.ok()?.path().join("plugin.conf")).ok())
+        .filter_map(|text| {
+            let get = |key: &str| {
+                text.lines().find_map(|l| {
+                    let (k, v) = l.split_once('=')?;
+                    (k.trim() == key).then(|| v.trim().to_string())
+                })
+            };
+            let name = get("name")?;
+            Some(SystemPlugin {
+                built: plugins.join(format!("libvgpu_{name}.so")).is_file(),
+                apt: get("apt").unwrap_or_default(),
+                name,
+            })
+        })
+        .collect();
+    out.sort_by(|a, b| a.name.cmp(&b.name));
+    out
+}
+
 /// The workspace root, when the host runs from a build of it.
 pub fn workspace_root() -> Option<PathBuf> {
     // The binary lives in <root>/target/<profile>/host.

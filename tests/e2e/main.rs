@@ -16,5 +16,6 @@ mod pathfinder;
 mod report;
 mod run;
 mod stability;
+mod system;
 mod tessellation;
 mod vello;

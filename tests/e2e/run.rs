@@ -136,12 +136,28 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
 fn unknown_plugin_names_the_known_ones() {
     let run = host(&["run", "--plugin", "nope", "--frames", "1"], None);
     assert_eq!(run.code(), Some(1));
-    assert!(
-        run.stderr()
-            .contains("plugin `nope` not found (known plugins: libtess2, lyon, pathfinder, resvg, vello, vello-cpu, wgpu-tess)"),
-        "{}",
-        run.stderr()
-    );
+    // System-package renderers (cairo, ...) join the list where they are built.
+    let err = run.stderr();
+    let known = err
+        .split("plugin `nope` not found (known plugins: ")
+        .nth(1)
+        .and_then(|rest| rest.split(')').next())
+        .unwrap_or_else(|| panic!("{err}"));
+    let names: Vec<&str> = known.split(", ").collect();
+    for bundled in [
+        "libtess2",
+        "lyon",
+        "pathfinder",
+        "resvg",
+        "vello",
+        "vello-cpu",
+        "wgpu-tess",
+    ] {
+        assert!(names.contains(&bundled), "{bundled} missing: {err}");
+    }
+    let mut sorted = names.clone();
+    sorted.sort();
+    assert_eq!(names, sorted, "listed in order: {err}");
 }
 
 #[test]

@@ -18,7 +18,7 @@ const MAE_MARGIN: f64 = 0.002;
 const MAE_LIMIT: f64 = 0.01;
 
 /// Every layer path of the lowering in one scene.
-const LAYERED: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="128" height="128">
+pub(crate) const LAYERED: &str = r##"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" width="128" height="128">
   <defs>
     <clipPath id="two"><circle cx="40" cy="40" r="24"/><path d="M60 20 h40 v40 h-40 z"/></clipPath>
     <clipPath id="inner" clip-path="url(#outer)"><rect x="8" y="72" width="56" height="48"/></clipPath>

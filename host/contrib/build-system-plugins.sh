@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Builds the renderers that need system packages (plugins/*/plugin.conf: cairo, ...) into the
+# drop-in folder plugins/, exactly as a third-party author builds a C plugin. A plugin whose
+# packages are missing is skipped with the apt line that installs them; the exit code is 1
+# when any was skipped, so CI notices.
+#
+#   host/contrib/build-system-plugins.sh          # every plugin
+#   host/contrib/build-system-plugins.sh cairo    # just these
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+cc=${CC:-cc}
+status=0
+for conf in plugins/*/plugin.conf; do
+  dir=$(dirname "$conf")
+  get() { sed -n "s/^$1 *= *//p" "$conf" | head -1; }
+  name=$(get name)
+  if [ $# -gt 0 ] && [[ " $* " != *" $name "* ]]; then continue; fi
+  sources=$(get sources)
+  pkgs=$(get pkg-config)
+  apt=$(get apt)
+  if ! command -v pkg-config >/dev/null || ! pkg-config --exists $pkgs; then
+    echo "skipped $name: needs $pkgs (apt-get install -y $apt)"
+    status=1
+    continue
+  fi
+  out="plugins/libvgpu_$name.so"
+  srcs=()
+  for s in $sources; do srcs+=("$dir/$s"); done
+  # shellcheck disable=SC2046
+  if "$cc" -shared -fPIC -O2 -Wall -Werror -I plugin-api/include "${srcs[@]}" \
+      $(pkg-config --cflags --libs $pkgs) -Wl,--no-undefined -o "$out"; then
+    echo "built $name: $out"
+  else
+    echo "failed $name"
+    status=1
+  fi
+done
+exit $status

@@ -1,0 +1,101 @@
+//! Renderers built from system packages by `host/contrib/build-system-plugins.sh` (cairo): run
+//! and judged like every other renderer where they are built (CI builds them), and named by
+//! `host list` as not built where they are not.
+
+use crate::support::{host, only_run_dir, root, rows, scene_dir};
+
+fn row<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a serde_json::Value {
+    rows.iter()
+        .find(|r| r["plugin"] == plugin && r["scene"] == scene)
+        .unwrap_or_else(|| panic!("no row for {plugin} / {scene}"))
+}
+
+fn mae_share(r: &serde_json::Value) -> f64 {
+    r["accuracy"]["mae"].as_f64().expect("an accuracy figure") / 255.0
+}
+
+#[test]
+fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
+    let so = root().join("plugins/libvgpu_cairo.so");
+    if !so.is_file() {
+        let list = host(&["list"], None).ok();
+        assert!(
+            list.lines().any(|l| l.starts_with("not built: ")
+                && l.contains("cairo")
+                && l.contains("libcairo2-dev")),
+            "{list}"
+        );
+        eprintln!("skipped: cairo is not built here (host/contrib/build-system-plugins.sh)");
+        return;
+    }
+    let pixel = std::fs::read(root().join("tests/fixtures/pixel.png")).unwrap();
+    let crisp = br##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><circle cx="32" cy="32" r="20" fill="#333" shape-rendering="crispEdges"/></svg>"##;
+    let dir = scene_dir(
+        &[
+            "shapes.svg",
+            "strokes.svg",
+            "gradients.svg",
+            "layers.svg",
+            "effects.svg",
+        ],
+        &[
+            ("layered.svg", crate::vello::LAYERED.as_bytes()),
+            ("pixel.png", &pixel),
+            ("crisp.svg", crisp),
+        ],
+    );
+    let out = tempfile::tempdir().unwrap();
+    host(
+        &[
+            "run",
+            "--plugin",
+            "cairo",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            dir.path().to_str().unwrap(),
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--size",
+            "256",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    let rows = rows(&only_run_dir(out.path()));
+    for scene in [
+        "shapes.svg",
+        "strokes.svg",
+        "gradients.svg",
+        "layers.svg",
+        "effects.svg",
+        "layered.svg",
+        "crisp.svg",
+    ] {
+        let r = row(&rows, "cairo", scene);
+        assert_eq!(r["status"], "ok", "{scene}: {r}");
+        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
+        let mae = mae_share(r);
+        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        // cairo's premultiplied BGRA is converted after the timed readback.
+        assert!(r["convert"]["n"].as_u64().unwrap() > 0, "{scene}: {r}");
+    }
+    let first = row(&rows, "cairo", "shapes.svg");
+    assert_eq!(first["device"]["abi"], "C table v2");
+    assert!(first["plugin_version"]
+        .as_str()
+        .unwrap()
+        .contains("cairo 1."));
+    assert!(
+        row(&rows, "cairo", "layers.svg")["counters"]["layers"]
+            .as_f64()
+            .unwrap()
+            > 0.0
+    );
+}
