@@ -82,6 +82,11 @@ pub fn death_note(stderr: &str, how: &str) -> Option<Status> {
     };
     let mut lines = stderr.lines();
     while let Some(line) = lines.next() {
+        // Rust before 1.73 wrote the message on the same line: panicked at 'msg', file:l:c.
+        if let Some(rest) = line.split("panicked at '").nth(1) {
+            let msg = rest.rsplit_once("', ").map_or(rest, |(m, _)| m);
+            return panicked(msg.to_string());
+        }
         if line.contains("panicked at") {
             let msg: Vec<&str> = lines
                 .by_ref()
@@ -655,6 +660,13 @@ mod tests {
             death_note(cpp, "aborted"),
             Some(Status::Panicked(
                 "C++ exception std::runtime_error: no canvas (uncaught: the worker aborted)".into()
+            ))
+        );
+        let old_rust = "thread '<unnamed>' panicked at 'assertion failed: width > 0', src/a.rs:216:9\nstack backtrace:\n";
+        assert_eq!(
+            death_note(old_rust, "exited 1"),
+            Some(Status::Panicked(
+                "assertion failed: width > 0 (uncaught: the worker exited 1)".into()
             ))
         );
         assert_eq!(death_note("all quiet\n", "aborted"), None);

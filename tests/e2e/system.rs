@@ -99,3 +99,55 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
             > 0.0
     );
 }
+
+#[test]
+fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() {
+    if !root().join("plugins/libvgpu_librsvg.so").is_file() {
+        let list = host(&["list"], None).ok();
+        assert!(
+            list.lines()
+                .any(|l| l.starts_with("not built: ") && l.contains("librsvg")),
+            "{list}"
+        );
+        eprintln!("skipped: librsvg is not built here (host/contrib/build-system-plugins.sh)");
+        return;
+    }
+    // A filter and a pattern: the C display list cannot carry them, SVG input can.
+    let filtered = br##"<svg xmlns="http://www.w3.org/2000/svg" width="64" height="64"><defs><filter id="b"><feGaussianBlur stdDeviation="2"/></filter><pattern id="p" width="8" height="8" patternUnits="userSpaceOnUse"><rect width="4" height="4"/></pattern></defs><rect width="64" height="32" fill="url(#p)"/><rect y="36" width="64" height="24" fill="#08f" filter="url(#b)"/></svg>"##;
+    let dir = scene_dir(
+        &["shapes.svg", "strokes.svg", "layers.svg"],
+        &[("filtered.svg", filtered)],
+    );
+    let out = tempfile::tempdir().unwrap();
+    host(
+        &[
+            "run",
+            "--plugin",
+            "librsvg",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            dir.path().to_str().unwrap(),
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--size",
+            "256",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    let rows = rows(&only_run_dir(out.path()));
+    for scene in ["shapes.svg", "strokes.svg", "layers.svg", "filtered.svg"] {
+        let r = row(&rows, "librsvg", scene);
+        assert_eq!(r["status"], "ok", "{scene}: {r}");
+        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.003;
+        let mae = mae_share(r);
+        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+    }
+}

@@ -324,7 +324,8 @@ impl RendererPlugin for CRendererV2 {
             .as_ref()
             .is_none_or(|c| !std::ptr::eq(c.source, scene))
         {
-            self.scene = Some(CScene::new(scene)?);
+            let display_list = self.info.input == vgpu_plugin_api::SceneInput::SCENE;
+            self.scene = Some(CScene::new(scene, display_list)?);
         }
         self.knob_values(knobs);
         let c = self.scene.as_ref().expect("built above");

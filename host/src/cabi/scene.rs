@@ -181,9 +181,28 @@ fn commands(list: &[Command]) -> Result<Vec<ffi::Command>, PluginError> {
 }
 
 impl CScene {
-    /// The C form of `scene`.
-    pub fn new(scene: &Scene) -> Result<CScene, PluginError> {
-        let paths: Vec<ffi::Path> = scene
+    /// The C form of `scene`: the display list too when `display_list` (a plugin that reads
+    /// SVG source gets only the source, its folder and its resource folders, so that what the
+    /// display list cannot carry, patterns and filters, is no reason to refuse it).
+    pub fn new(scene: &Scene, display_list: bool) -> Result<CScene, PluginError> {
+        // Without the display list, the lists below are built from nothing.
+        let none = Scene {
+            width: scene.width,
+            height: scene.height,
+            paths: Default::default(),
+            commands: Default::default(),
+            clips: Default::default(),
+            masks: Default::default(),
+            patterns: Default::default(),
+            filters: Default::default(),
+            features: scene.features,
+            svg: Default::default(),
+            file_name: Default::default(),
+            base_dir: Default::default(),
+            resource_roots: Default::default(),
+        };
+        let lists = if display_list { scene } else { &none };
+        let paths: Vec<ffi::Path> = lists
             .paths
             .iter()
             .map(|p| ffi::Path {
@@ -193,13 +212,13 @@ impl CScene {
                 point_count: p.points.len(),
             })
             .collect();
-        let main = commands(&scene.commands)?;
-        let mask_commands: Vec<Vec<ffi::Command>> = scene
+        let main = commands(&lists.commands)?;
+        let mask_commands: Vec<Vec<ffi::Command>> = lists
             .masks
             .iter()
             .map(|m| commands(&m.commands))
             .collect::<Result<_, _>>()?;
-        let clip_shapes: Vec<Vec<ffi::ClipShape>> = scene
+        let clip_shapes: Vec<Vec<ffi::ClipShape>> = lists
             .clips
             .iter()
             .map(|c| {
@@ -213,7 +232,7 @@ impl CScene {
                     .collect()
             })
             .collect();
-        let clips = scene
+        let clips = lists
             .clips
             .iter()
             .zip(&clip_shapes)
@@ -223,7 +242,7 @@ impl CScene {
                 clip: index(c.clip),
             })
             .collect();
-        let masks = scene
+        let masks = lists
             .masks
             .iter()
             .zip(&mask_commands)
@@ -344,7 +363,13 @@ mod tests {
             resource_roots: vec!["/tmp".into()].into(),
         };
         scene.width = 10.0;
-        let c = CScene::new(&scene).unwrap();
+        let c = CScene::new(&scene, true).unwrap();
+        let svg_only = CScene::new(&scene, false).unwrap();
+        assert_eq!(
+            (svg_only.scene.path_count, svg_only.scene.command_count),
+            (0, 0)
+        );
+        assert_eq!(svg_only.scene.svg_len, 6);
         assert_eq!(c.scene.path_count, 1);
         // SAFETY: the C scene points into `scene` and into itself, both alive here.
         unsafe {
