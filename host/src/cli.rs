@@ -75,9 +75,22 @@ pub enum Commands {
     Compare(CompareArgs),
     /// Write (again) a run folder's self-contained `report.html`.
     Report(ReportArgs),
+    /// Check a plugin file against the contract: loading, then one tiny scene per feature
+    /// (declared ones must render close to the reference); exit 0 only when it passes.
+    CheckPlugin(CheckPluginArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
+}
+
+/// `host check-plugin`.
+#[derive(Debug, Args)]
+pub struct CheckPluginArgs {
+    /// The plugin file (`.so`).
+    pub path: PathBuf,
+    /// Per-scene time limit in seconds.
+    #[arg(long, default_value_t = 30)]
+    pub timeout: u64,
 }
 
 /// `host report`.
@@ -613,6 +626,13 @@ pub fn execute(cli: Cli) -> Result<()> {
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
             println!("report: {}", path.display());
             Ok(())
+        }
+        Commands::CheckPlugin(args) => {
+            if crate::check::check_plugin(&args.path, args.timeout)? {
+                Ok(())
+            } else {
+                bail!("{} does not pass its checks", args.path.display())
+            }
         }
         Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
         Commands::Worker(args) if args.monitor => crate::worker::monitor(&args.plugin_file),

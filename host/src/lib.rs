@@ -32,6 +32,7 @@ pub mod conformance;
 pub mod effects;
 pub mod stability;
 pub mod compare;
+pub mod check;
 pub mod machine;
 pub mod bench;
 pub mod cli;

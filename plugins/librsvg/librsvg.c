@@ -89,7 +89,11 @@ static int prepare(void *self, const vgpu_scene *scene, uint32_t width, uint32_t
         r->handle = NULL;
     }
     GInputStream *stream = g_memory_input_stream_new_from_data(scene->svg, scene->svg_len, NULL);
-    GFile *base = g_file_new_for_path(scene->base_dir);
+    /* librsvg resolves references against the base *file*'s folder, and reads only files
+     * inside it: the scene's own path is that file. */
+    char *base_path = g_build_filename(scene->base_dir, scene->file_name, NULL);
+    GFile *base = g_file_new_for_path(base_path);
+    g_free(base_path);
     GError *error = NULL;
     r->handle = rsvg_handle_new_from_stream_sync(stream, base, RSVG_HANDLE_FLAGS_NONE, NULL, &error);
     g_object_unref(stream);

@@ -3,6 +3,7 @@
 mod support;
 
 mod accuracy;
+mod check;
 mod compare;
 mod cplugin;
 mod effects;
