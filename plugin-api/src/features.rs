@@ -113,6 +113,59 @@ impl Feature {
         }
     }
 
+    /// What a scene does to use this feature, in one line (for the authors' guide).
+    pub fn description(self) -> String {
+        const PLAIN: [&str; Feature::PLAIN_COUNT as usize] = [
+            "a fill under the non-zero rule",
+            "a fill under the even-odd rule",
+            "a stroke (width in path units, the path's transform applies)",
+            "a dashed stroke (dash array and offset)",
+            "miter joins, bevelled past the miter limit (SVG's `miter`)",
+            "miter joins clipped at the miter limit (SVG 2's `miter-clip`)",
+            "round joins",
+            "bevel joins",
+            "butt caps",
+            "round caps",
+            "square caps",
+            "a solid colour",
+            "a linear gradient (stops, spread, gradient transform)",
+            "a two-point conical (SVG radial) gradient",
+            "a gradient's pad spread",
+            "a gradient's reflect spread",
+            "a gradient's repeat spread",
+            "a pattern paint (tile commands, in `Scene::patterns`)",
+            "a layer with group opacity below 1",
+            "a layer with a clip path (union of shapes, possibly clipped itself)",
+            "a layer with a luminance or alpha mask",
+            "a raster image (RGBA8, straight alpha, placed by a transform)",
+            "text (already converted to paths by the host)",
+            "a fill or stroke without anti-aliasing (shape-rendering=\"crispEdges\")",
+        ];
+        let i = self.0;
+        if i < Feature::PLAIN_COUNT {
+            PLAIN[i as usize].to_string()
+        } else if (BLEND_BASE..FILTER_BASE).contains(&i) {
+            format!(
+                "a layer composited with the CSS blend mode `{}`",
+                BlendMode::NAMES[(i - BLEND_BASE) as usize]
+            )
+        } else {
+            format!(
+                "a layer filtered by `{}`",
+                FilterKind::NAMES[(i - FILTER_BASE) as usize]
+            )
+        }
+    }
+
+    /// The guide's table of every feature: `| name | what uses it |` rows in bit order.
+    pub fn markdown_table() -> String {
+        let mut out = String::from("| feature | a scene uses it when it has |\n| --- | --- |\n");
+        for f in Feature::all() {
+            out.push_str(&format!("| `{}` | {} |\n", f.name(), f.description()));
+        }
+        out
+    }
+
     /// Looks a feature up by its stable name.
     pub fn from_name(name: &str) -> Option<Feature> {
         Feature::all().find(|f| f.name() == name)

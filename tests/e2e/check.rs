@@ -95,3 +95,48 @@ fn check_plugin_names_each_broken_contract_in_one_line() {
         );
     }
 }
+
+#[test]
+fn both_templates_build_out_of_tree_and_pass_check_plugin() {
+    // The C template, compiled as its header comment says.
+    let c = c_library(
+        "plugin-api/templates/c-renderer/renderer.c",
+        "libmy_c_renderer.so",
+        &[],
+    );
+    let (code, out) = check(&c, None);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("pass  fill-evenodd"), "{out}");
+
+    // The Rust template, copied out of the tree with its dependency line pointing back here.
+    let dir = tempfile::tempdir().unwrap();
+    let crate_dir = dir.path().join("my-renderer");
+    std::fs::create_dir_all(crate_dir.join("src")).unwrap();
+    let template = root().join("plugin-api/templates/rust-renderer");
+    let manifest = std::fs::read_to_string(template.join("Cargo.toml"))
+        .unwrap()
+        .replace(
+            "path = \"../..\"",
+            &format!("path = {:?}", root().join("plugin-api")),
+        );
+    std::fs::write(crate_dir.join("Cargo.toml"), manifest).unwrap();
+    std::fs::copy(template.join("src/lib.rs"), crate_dir.join("src/lib.rs")).unwrap();
+    // Same dependency versions as the workspace, resolved without the network.
+    std::fs::copy(root().join("Cargo.lock"), crate_dir.join("Cargo.lock")).unwrap();
+    // Shares the old-ABI fixture's target folder: abi_stable and serde are built once.
+    let target = root().join("target/abi-fixture/target");
+    let status = std::process::Command::new(env!("CARGO"))
+        .args(["build", "--release", "--offline"])
+        .current_dir(&crate_dir)
+        .env("CARGO_TARGET_DIR", &target)
+        .env_remove("RUSTFLAGS")
+        .status()
+        .unwrap();
+    assert!(
+        status.success(),
+        "the Rust template does not build out of tree"
+    );
+    let (code, out) = check(&target.join("release/libmy_renderer.so"), None);
+    assert_eq!(code, Some(0), "{out}");
+    assert!(out.contains("pass  stroke-dash"), "{out}");
+}

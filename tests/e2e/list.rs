@@ -122,3 +122,23 @@ fn help_text_matches_snapshot() {
         "help changed: rerun with VGPU_UPDATE_SNAPSHOTS=1 if intended"
     );
 }
+
+#[test]
+fn the_authors_guide_lists_every_feature_as_the_code_names_it() {
+    let path = root().join("plugin-api/README.md");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let (begin, end) = ("<!-- features:begin -->\n", "<!-- features:end -->");
+    let start = text.find(begin).expect("features:begin marker") + begin.len();
+    let stop = text.find(end).expect("features:end marker");
+    let table = vgpu_plugin_api::Feature::markdown_table();
+    if std::env::var_os("VGPU_UPDATE_SNAPSHOTS").is_some() {
+        let updated = format!("{}{table}{}", &text[..start], &text[stop..]);
+        std::fs::write(&path, updated).unwrap();
+        return;
+    }
+    assert_eq!(
+        &text[start..stop],
+        table,
+        "plugin-api/README.md's feature table is stale: rerun with VGPU_UPDATE_SNAPSHOTS=1"
+    );
+}
