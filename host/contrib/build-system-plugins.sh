@@ -8,7 +8,6 @@
 #   host/contrib/build-system-plugins.sh cairo    # just these
 set -uo pipefail
 cd "$(dirname "$0")/../.."
-cc=${CC:-cc}
 status=0
 for conf in plugins/*/plugin.conf; do
   dir=$(dirname "$conf")
@@ -18,6 +17,8 @@ for conf in plugins/*/plugin.conf; do
   sources=$(get sources)
   pkgs=$(get pkg-config)
   apt=$(get apt)
+  flags=$(get flags)
+  if [ "$(get language)" = "c++" ]; then compiler=${CXX:-c++}; else compiler=${CC:-cc}; fi
   if ! command -v pkg-config >/dev/null || ! pkg-config --exists $pkgs; then
     echo "skipped $name: needs $pkgs (apt-get install -y $apt)"
     status=1
@@ -27,7 +28,7 @@ for conf in plugins/*/plugin.conf; do
   srcs=()
   for s in $sources; do srcs+=("$dir/$s"); done
   # shellcheck disable=SC2046
-  if "$cc" -shared -fPIC -O2 -Wall -Werror -I plugin-api/include "${srcs[@]}" \
+  if "$compiler" -shared -fPIC -O2 -Wall -Werror $flags -I plugin-api/include "${srcs[@]}" \
       $(pkg-config --cflags --libs $pkgs) -Wl,--no-undefined -o "$out"; then
     echo "built $name: $out"
   else

@@ -151,3 +151,79 @@ fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() 
         assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
     }
 }
+
+#[test]
+fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
+    if !root().join("plugins/libvgpu_qpainter.so").is_file() {
+        let list = host(&["list"], None).ok();
+        assert!(
+            list.lines()
+                .any(|l| l.starts_with("not built: ") && l.contains("qpainter")),
+            "{list}"
+        );
+        eprintln!("skipped: qpainter is not built here (host/contrib/build-system-plugins.sh)");
+        return;
+    }
+    let pixel = std::fs::read(root().join("tests/fixtures/pixel.png")).unwrap();
+    let dir = scene_dir(
+        &[
+            "shapes.svg",
+            "strokes.svg",
+            "gradients.svg",
+            "layers.svg",
+            "effects.svg",
+        ],
+        &[
+            ("layered.svg", crate::vello::LAYERED.as_bytes()),
+            ("pixel.png", &pixel),
+        ],
+    );
+    let out = tempfile::tempdir().unwrap();
+    host(
+        &[
+            "run",
+            "--plugin",
+            "qpainter",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            dir.path().to_str().unwrap(),
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--size",
+            "256",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    let rows = rows(&only_run_dir(out.path()));
+    for scene in [
+        "shapes.svg",
+        "strokes.svg",
+        "gradients.svg",
+        "layers.svg",
+        "effects.svg",
+        "layered.svg",
+    ] {
+        let r = row(&rows, "qpainter", scene);
+        assert_eq!(r["status"], "ok", "{scene}: {r}");
+        // Qt's gradients differ from the reference by a few levels (interpolation): 2%.
+        let limit = if scene == "gradients.svg" {
+            0.02
+        } else {
+            2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002
+        };
+        let mae = mae_share(r);
+        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+    }
+    assert!(row(&rows, "qpainter", "shapes.svg")["plugin_version"]
+        .as_str()
+        .unwrap()
+        .starts_with("Qt 5."));
+}
