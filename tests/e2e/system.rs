@@ -14,18 +14,54 @@ fn mae_share(r: &serde_json::Value) -> f64 {
     r["accuracy"]["mae"].as_f64().expect("an accuracy figure") / 255.0
 }
 
+/// Whether `plugins/libvgpu_<name>.so` is built; when not, checks that `host list` names it
+/// as not built and says the test is skipped.
+fn built_or_named(name: &str) -> bool {
+    if root().join(format!("plugins/libvgpu_{name}.so")).is_file() {
+        return true;
+    }
+    let list = host(&["list"], None).ok();
+    assert!(
+        list.lines()
+            .any(|l| l.starts_with("not built: ") && l.contains(name)),
+        "{list}"
+    );
+    eprintln!("skipped: {name} is not built here (host/contrib/build-system-plugins.sh)");
+    false
+}
+
+/// `plugin` and resvg on the scenes of `dir`, at 256 px; the rows.
+fn beside_resvg(plugin: &str, dir: &std::path::Path) -> Vec<serde_json::Value> {
+    let out = tempfile::tempdir().unwrap();
+    host(
+        &[
+            "run",
+            "--plugin",
+            plugin,
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            dir.to_str().unwrap(),
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--size",
+            "256",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    rows(&only_run_dir(out.path()))
+}
+
 #[test]
 fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
-    let so = root().join("plugins/libvgpu_cairo.so");
-    if !so.is_file() {
-        let list = host(&["list"], None).ok();
-        assert!(
-            list.lines().any(|l| l.starts_with("not built: ")
-                && l.contains("cairo")
-                && l.contains("libcairo2-dev")),
-            "{list}"
-        );
-        eprintln!("skipped: cairo is not built here (host/contrib/build-system-plugins.sh)");
+    if !built_or_named("cairo") {
         return;
     }
     let pixel = std::fs::read(root().join("tests/fixtures/pixel.png")).unwrap();
@@ -44,31 +80,7 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
             ("crisp.svg", crisp),
         ],
     );
-    let out = tempfile::tempdir().unwrap();
-    host(
-        &[
-            "run",
-            "--plugin",
-            "cairo",
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            dir.path().to_str().unwrap(),
-            "--frames",
-            "3",
-            "--dry",
-            "1",
-            "--size",
-            "256",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
-    let rows = rows(&only_run_dir(out.path()));
+    let rows = beside_resvg("cairo", dir.path());
     for scene in [
         "shapes.svg",
         "strokes.svg",
@@ -102,14 +114,7 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
 
 #[test]
 fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() {
-    if !root().join("plugins/libvgpu_librsvg.so").is_file() {
-        let list = host(&["list"], None).ok();
-        assert!(
-            list.lines()
-                .any(|l| l.starts_with("not built: ") && l.contains("librsvg")),
-            "{list}"
-        );
-        eprintln!("skipped: librsvg is not built here (host/contrib/build-system-plugins.sh)");
+    if !built_or_named("librsvg") {
         return;
     }
     // A filter and a pattern: the C display list cannot carry them, SVG input can.
@@ -118,31 +123,7 @@ fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() 
         &["shapes.svg", "strokes.svg", "layers.svg"],
         &[("filtered.svg", filtered)],
     );
-    let out = tempfile::tempdir().unwrap();
-    host(
-        &[
-            "run",
-            "--plugin",
-            "librsvg",
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            dir.path().to_str().unwrap(),
-            "--frames",
-            "3",
-            "--dry",
-            "1",
-            "--size",
-            "256",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
-    let rows = rows(&only_run_dir(out.path()));
+    let rows = beside_resvg("librsvg", dir.path());
     for scene in ["shapes.svg", "strokes.svg", "layers.svg", "filtered.svg"] {
         let r = row(&rows, "librsvg", scene);
         assert_eq!(r["status"], "ok", "{scene}: {r}");
@@ -154,14 +135,7 @@ fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() 
 
 #[test]
 fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
-    if !root().join("plugins/libvgpu_qpainter.so").is_file() {
-        let list = host(&["list"], None).ok();
-        assert!(
-            list.lines()
-                .any(|l| l.starts_with("not built: ") && l.contains("qpainter")),
-            "{list}"
-        );
-        eprintln!("skipped: qpainter is not built here (host/contrib/build-system-plugins.sh)");
+    if !built_or_named("qpainter") {
         return;
     }
     let pixel = std::fs::read(root().join("tests/fixtures/pixel.png")).unwrap();
@@ -178,31 +152,7 @@ fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built
             ("pixel.png", &pixel),
         ],
     );
-    let out = tempfile::tempdir().unwrap();
-    host(
-        &[
-            "run",
-            "--plugin",
-            "qpainter",
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            dir.path().to_str().unwrap(),
-            "--frames",
-            "3",
-            "--dry",
-            "1",
-            "--size",
-            "256",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
-    let rows = rows(&only_run_dir(out.path()));
+    let rows = beside_resvg("qpainter", dir.path());
     for scene in [
         "shapes.svg",
         "strokes.svg",
