@@ -359,8 +359,8 @@ typedef struct vgpu_plugin_v2 {
     /* One complete frame; a GPU renderer waits until the GPU has finished. */
     int (*render)(void *self, vgpu_error *err);
     /* The last frame: `*pixels` points at height rows of `*stride` bytes (>= width * 4) in the
-     * declared format, valid until the next call. Only this call is timed as readback; the
-     * host's copy and conversion to straight RGBA8 are recorded apart. */
+     * declared format, valid until the next call. This call and the host's copy of the rows
+     * are timed as readback; the conversion to straight RGBA8 is recorded apart. */
     int (*read_pixels)(void *self, const uint8_t **pixels, size_t *stride, vgpu_error *err);
     /* Up to `cap` counters about the prepared scene and the last frame; may be NULL. */
     int (*stats)(void *self, vgpu_counter *counters, size_t cap, size_t *count,
