@@ -4,8 +4,9 @@
 //!
 //! Version 1 carries a renderer that takes SVG source; version 2 adds the display list (as C
 //! structs, built by the private `scene` module), init options, knobs, counters, device
-//! properties, an error from `create` and a declared pixel format. The host checks `abi_version` and `struct_size`
-//! before reading anything else, and every function pointer before calling one.
+//! properties, an error from `create` and a declared pixel format. The host checks
+//! `abi_version` and `struct_size` before reading anything else, and every function pointer
+//! before calling one.
 
 mod ffi;
 mod renderer;
