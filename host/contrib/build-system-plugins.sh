@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Builds the renderers that need system packages (plugins/*/plugin.conf: cairo, ...) into the
-# drop-in folder plugins/, exactly as a third-party author builds a C plugin. A plugin whose
+# Builds the renderers that need system packages (plugins/*/plugin.conf: cairo, librsvg,
+# qpainter, thorvg) into the drop-in folder plugins/, exactly as a third-party author builds
+# one: C and C++ with the compiler and pkg-config, Rust crates with cargo. A plugin whose
 # packages are missing is skipped with the apt line that installs them; the exit code is 1
 # when any was skipped, so CI notices.
 #
@@ -14,6 +15,18 @@ for conf in plugins/*/plugin.conf; do
   get() { sed -n "s/^$1 *= *//p" "$conf" | head -1; }
   name=$(get name)
   if [ $# -gt 0 ] && [[ " $* " != *" $name "* ]]; then continue; fi
+  if [ "$(get language)" = "rust" ]; then
+    # A crate of its own (its own [workspace] and Cargo.lock), built with cargo.
+    if CARGO_TARGET_DIR=target/system-plugins cargo build --release --quiet \
+        --manifest-path "$dir/Cargo.toml"; then
+      cp "target/system-plugins/release/libvgpu_$name.so" "plugins/libvgpu_$name.so"
+      echo "built $name: plugins/libvgpu_$name.so"
+    else
+      echo "failed $name (does it have its packages? apt-get install -y $(get apt))"
+      status=1
+    fi
+    continue
+  fi
   sources=$(get sources)
   pkgs=$(get pkg-config)
   apt=$(get apt)

@@ -177,3 +177,38 @@ fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built
         .unwrap()
         .starts_with("Qt 5."));
 }
+
+#[test]
+fn thorvg_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
+    if !built_or_named("thorvg") {
+        return;
+    }
+    let dir = scene_dir(
+        &[
+            "shapes.svg",
+            "strokes.svg",
+            "gradients.svg",
+            "layers.svg",
+            "effects.svg",
+        ],
+        &[],
+    );
+    let rows = beside_resvg("thorvg", dir.path());
+    for scene in [
+        "shapes.svg",
+        "strokes.svg",
+        "gradients.svg",
+        "layers.svg",
+        "effects.svg",
+    ] {
+        let r = row(&rows, "thorvg", scene);
+        assert_eq!(r["status"], "ok", "{scene}: {r}");
+        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
+        let mae = mae_share(r);
+        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+    }
+    assert!(row(&rows, "thorvg", "shapes.svg")["plugin_version"]
+        .as_str()
+        .unwrap()
+        .starts_with("ThorVG 1."));
+}
