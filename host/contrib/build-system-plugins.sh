@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the renderers that need system packages (plugins/*/plugin.conf: cairo, librsvg,
-# qpainter, thorvg) into the drop-in folder plugins/, exactly as a third-party author builds
+# qpainter, thorvg, blend2d) into the drop-in folder plugins/, exactly as a third-party author builds
 # one: C and C++ with the compiler and pkg-config, Rust crates with cargo. A plugin whose
 # packages are missing is skipped with the apt line that installs them; the exit code is 1
 # when any was skipped, so CI notices.

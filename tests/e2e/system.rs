@@ -212,3 +212,24 @@ fn thorvg_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built()
         .unwrap()
         .starts_with("ThorVG 1."));
 }
+
+#[test]
+fn blend2d_draws_what_it_declares_within_resvg_s_error_or_is_named_as_not_built() {
+    if !built_or_named("blend2d") {
+        return;
+    }
+    let dir = scene_dir(&["shapes.svg", "gradients.svg", "strokes.svg"], &[]);
+    let rows = beside_resvg("blend2d", dir.path());
+    for scene in ["shapes.svg", "gradients.svg"] {
+        let r = row(&rows, "blend2d", scene);
+        assert_eq!(r["status"], "ok", "{scene}: {r}");
+        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
+        let mae = mae_share(r);
+        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+    }
+    // The 2019 beta's stroker ignores dash arrays: not declared, so refused, never drawn solid.
+    assert_eq!(
+        row(&rows, "blend2d", "strokes.svg")["status"],
+        "unsupported: needs stroke:dash"
+    );
+}
