@@ -59,6 +59,26 @@ fn beside_resvg(plugin: &str, dir: &std::path::Path) -> Vec<serde_json::Value> {
     rows(&only_run_dir(out.path()))
 }
 
+/// Asserts that `plugin` drew `scene` (status ok) within twice resvg's error plus `margin`, or
+/// within `absolute` when given; the row.
+fn drawn_like_resvg<'a>(
+    rows: &'a [serde_json::Value],
+    plugin: &str,
+    scene: &str,
+    margin: f64,
+    absolute: Option<f64>,
+) -> &'a serde_json::Value {
+    let r = row(rows, plugin, scene);
+    assert_eq!(r["status"], "ok", "{plugin} / {scene}: {r}");
+    let limit = absolute.unwrap_or_else(|| 2.0 * mae_share(row(rows, "resvg", scene)) + margin);
+    let mae = mae_share(r);
+    assert!(
+        mae < limit,
+        "{plugin} / {scene}: mean error {mae}, limit {limit}"
+    );
+    r
+}
+
 #[test]
 fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() {
     if !built_or_named("cairo") {
@@ -90,11 +110,7 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
         "layered.svg",
         "crisp.svg",
     ] {
-        let r = row(&rows, "cairo", scene);
-        assert_eq!(r["status"], "ok", "{scene}: {r}");
-        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
-        let mae = mae_share(r);
-        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        let r = drawn_like_resvg(&rows, "cairo", scene, 0.002, None);
         // cairo's premultiplied BGRA is converted after the timed readback.
         assert!(r["convert"]["n"].as_u64().unwrap() > 0, "{scene}: {r}");
     }
@@ -125,11 +141,7 @@ fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() 
     );
     let rows = beside_resvg("librsvg", dir.path());
     for scene in ["shapes.svg", "strokes.svg", "layers.svg", "filtered.svg"] {
-        let r = row(&rows, "librsvg", scene);
-        assert_eq!(r["status"], "ok", "{scene}: {r}");
-        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.003;
-        let mae = mae_share(r);
-        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        drawn_like_resvg(&rows, "librsvg", scene, 0.003, None);
     }
 }
 
@@ -161,16 +173,9 @@ fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built
         "effects.svg",
         "layered.svg",
     ] {
-        let r = row(&rows, "qpainter", scene);
-        assert_eq!(r["status"], "ok", "{scene}: {r}");
         // Qt's gradients differ from the reference by a few levels (interpolation): 2%.
-        let limit = if scene == "gradients.svg" {
-            0.02
-        } else {
-            2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002
-        };
-        let mae = mae_share(r);
-        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        let absolute = (scene == "gradients.svg").then_some(0.02);
+        drawn_like_resvg(&rows, "qpainter", scene, 0.002, absolute);
     }
     assert!(row(&rows, "qpainter", "shapes.svg")["plugin_version"]
         .as_str()
@@ -201,11 +206,7 @@ fn thorvg_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built()
         "layers.svg",
         "effects.svg",
     ] {
-        let r = row(&rows, "thorvg", scene);
-        assert_eq!(r["status"], "ok", "{scene}: {r}");
-        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
-        let mae = mae_share(r);
-        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        drawn_like_resvg(&rows, "thorvg", scene, 0.002, None);
     }
     assert!(row(&rows, "thorvg", "shapes.svg")["plugin_version"]
         .as_str()
@@ -221,11 +222,7 @@ fn blend2d_draws_what_it_declares_within_resvg_s_error_or_is_named_as_not_built(
     let dir = scene_dir(&["shapes.svg", "gradients.svg", "strokes.svg"], &[]);
     let rows = beside_resvg("blend2d", dir.path());
     for scene in ["shapes.svg", "gradients.svg"] {
-        let r = row(&rows, "blend2d", scene);
-        assert_eq!(r["status"], "ok", "{scene}: {r}");
-        let limit = 2.0 * mae_share(row(&rows, "resvg", scene)) + 0.002;
-        let mae = mae_share(r);
-        assert!(mae < limit, "{scene}: mean error {mae}, limit {limit}");
+        drawn_like_resvg(&rows, "blend2d", scene, 0.002, None);
     }
     // The 2019 beta's stroker ignores dash arrays: not declared, so refused, never drawn solid.
     assert_eq!(
