@@ -51,6 +51,8 @@ pub enum Status {
     InvalidOutput(String),
     /// The scene needs features the renderer lacks.
     Unsupported(Vec<String>),
+    /// The plugin refused the scene or setting in its own words (`ErrorKind::UNSUPPORTED`).
+    UnsupportedBy(String),
 }
 
 impl std::fmt::Display for Status {
@@ -66,6 +68,7 @@ impl std::fmt::Display for Status {
             Status::OutOfMemory => f.write_str("out of memory"),
             Status::InvalidOutput(m) => write!(f, "invalid output: {m}"),
             Status::Unsupported(needs) => write!(f, "unsupported: needs {}", needs.join(", ")),
+            Status::UnsupportedBy(reason) => write!(f, "unsupported: {reason}"),
         }
     }
 }
@@ -83,7 +86,7 @@ impl Status {
             Status::TimedOut(_) => "timed out",
             Status::OutOfMemory => "out of memory",
             Status::InvalidOutput(_) => "invalid output",
-            Status::Unsupported(_) => "unsupported",
+            Status::Unsupported(_) | Status::UnsupportedBy(_) => "unsupported",
         }
     }
 
@@ -92,7 +95,7 @@ impl Status {
         match f.kind {
             FailureKind::Error => Status::Error(f.message.clone()),
             FailureKind::Panicked => Status::Panicked(f.message.clone()),
-            FailureKind::Unsupported => Status::Unsupported(vec![f.message.clone()]),
+            FailureKind::Unsupported => Status::UnsupportedBy(f.message.clone()),
             FailureKind::InvalidOutput => Status::InvalidOutput(f.message.clone()),
         }
     }

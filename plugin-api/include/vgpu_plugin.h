@@ -33,7 +33,7 @@
  *   plugin that reads SVG source scales the SVG's own size the same way.
  * - Errors: a failing call returns a VGPU_ERR_* code and writes one lowercase line, without a
  *   trailing period, into `err->message`. VGPU_ERR_UNSUPPORTED's message is shown as
- *   `unsupported: needs <message>`: name what is missing ("pattern", "blend:hue").
+ *   written after `unsupported: ` ("needs blend:hue", "scenes wider than 8192 px").
  * - No unwinding: no C++ exception and no Rust panic may leave a call (catch them and return
  *   VGPU_ERR_INTERNAL). One that escapes kills the worker; the host reads the message from
  *   the worker's stderr and records `panicked: ...`, but the instance is gone.

@@ -43,9 +43,11 @@ impl PluginError {
         }
     }
 
-    /// The input needs something the plugin lacks.
-    pub fn unsupported(message: impl Into<String>) -> PluginError {
-        PluginError::new(ErrorKind::UNSUPPORTED, message)
+    /// The input needs `what`, which the plugin lacks: the message reads `needs <what>`, and
+    /// the row's status `unsupported: needs <what>`. (A message built with [`PluginError::new`]
+    /// and [`ErrorKind::UNSUPPORTED`] is shown as written, after `unsupported: `.)
+    pub fn unsupported(what: impl Into<String>) -> PluginError {
+        PluginError::new(ErrorKind::UNSUPPORTED, format!("needs {}", what.into()))
     }
 
     /// The input is invalid.

@@ -218,7 +218,8 @@ fn v2_errors_keep_their_words_and_escaped_exceptions_say_what_they_were() {
             "error@create",
             "error: renderer factory failed: no licence for this renderer",
         ),
-        ("unsupported@prepare", "unsupported: needs scenes on a Tuesday"),
+        // VGPU_ERR_UNSUPPORTED's text is kept as the plugin wrote it.
+        ("unsupported@prepare", "unsupported: scenes on a Tuesday"),
         (
             "cpp_exception@render",
             "panicked: C++ exception std::runtime_error: the canvas went away (uncaught: the worker aborted)",
