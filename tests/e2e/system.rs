@@ -30,32 +30,30 @@ fn built_or_named(name: &str) -> bool {
     false
 }
 
-/// `plugin` and resvg on the scenes of `dir`, at 256 px; the rows.
-fn beside_resvg(plugin: &str, dir: &std::path::Path) -> Vec<serde_json::Value> {
+/// `plugin` and resvg on the scenes of `dir`, at 256 px (with `extra` arguments); the rows.
+fn beside_resvg(plugin: &str, dir: &std::path::Path, extra: &[&str]) -> Vec<serde_json::Value> {
     let out = tempfile::tempdir().unwrap();
-    host(
-        &[
-            "run",
-            "--plugin",
-            plugin,
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            dir.to_str().unwrap(),
-            "--frames",
-            "3",
-            "--dry",
-            "1",
-            "--size",
-            "256",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
+    let mut args = vec![
+        "run",
+        "--plugin",
+        plugin,
+        "--plugin",
+        "resvg",
+        "--suite",
+        "render",
+        "--assets",
+        dir.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--dry",
+        "1",
+        "--size",
+        "256",
+        "--out",
+        out.path().to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    host(&args, None).ok();
     rows(&only_run_dir(out.path()))
 }
 
@@ -100,7 +98,7 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
             ("crisp.svg", crisp),
         ],
     );
-    let rows = beside_resvg("cairo", dir.path());
+    let rows = beside_resvg("cairo", dir.path(), &[]);
     for scene in [
         "shapes.svg",
         "strokes.svg",
@@ -139,7 +137,7 @@ fn librsvg_reads_the_svg_itself_within_resvg_s_error_or_is_named_as_not_built() 
         &["shapes.svg", "strokes.svg", "layers.svg"],
         &[("filtered.svg", filtered)],
     );
-    let rows = beside_resvg("librsvg", dir.path());
+    let rows = beside_resvg("librsvg", dir.path(), &[]);
     for scene in ["shapes.svg", "strokes.svg", "layers.svg", "filtered.svg"] {
         drawn_like_resvg(&rows, "librsvg", scene, 0.003, None);
     }
@@ -164,7 +162,7 @@ fn qpainter_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built
             ("pixel.png", &pixel),
         ],
     );
-    let rows = beside_resvg("qpainter", dir.path());
+    let rows = beside_resvg("qpainter", dir.path(), &[]);
     for scene in [
         "shapes.svg",
         "strokes.svg",
@@ -198,7 +196,7 @@ fn thorvg_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built()
         ],
         &[],
     );
-    let rows = beside_resvg("thorvg", dir.path());
+    let rows = beside_resvg("thorvg", dir.path(), &[]);
     for scene in [
         "shapes.svg",
         "strokes.svg",
@@ -212,6 +210,12 @@ fn thorvg_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built()
         .as_str()
         .unwrap()
         .starts_with("ThorVG 1."));
+    // Its second input mode: ThorVG's own SVG loader on the source.
+    let svg = beside_resvg("thorvg", dir.path(), &["--knob", "loader=svg"]);
+    for scene in ["shapes.svg", "strokes.svg", "layers.svg"] {
+        let r = drawn_like_resvg(&svg, "thorvg", scene, 0.002, None);
+        assert_eq!(r["counters"]["paints"], 1.0, "one picture: {r}");
+    }
 }
 
 #[test]
@@ -220,7 +224,7 @@ fn blend2d_draws_what_it_declares_within_resvg_s_error_or_is_named_as_not_built(
         return;
     }
     let dir = scene_dir(&["shapes.svg", "gradients.svg", "strokes.svg"], &[]);
-    let rows = beside_resvg("blend2d", dir.path());
+    let rows = beside_resvg("blend2d", dir.path(), &[]);
     for scene in ["shapes.svg", "gradients.svg"] {
         drawn_like_resvg(&rows, "blend2d", scene, 0.002, None);
     }

@@ -6,6 +6,11 @@
 //! and attaches the target buffer; `render` is `update` + `draw` + `sync`, ThorVG's frame;
 //! `read_pixels` copies the premultiplied RGBA8 buffer (`ABGR8888` words).
 //!
+//! # Knobs
+//! - `loader` (`display-list`, `svg`; default `display-list`): draw the host's display list,
+//!   or hand ThorVG the SVG source and let its own SVG loader build the tree (scaled to the
+//!   output size). The declared features are the display list's in both modes.
+//!
 //! # Limitations
 //! No clip paths of several shapes or clipped clip paths, no masks on masks, no images,
 //! patterns, filters, `miter-clip` joins or crispEdges, no `plus-lighter` blend: not
@@ -17,8 +22,9 @@ use thorvg as tvg;
 use thorvg::Paint as _;
 use vgpu_plugin_api as api;
 use vgpu_plugin_api::{
-    Command, Feature, Features, InitOptions, KnobSetting, PixelFormat, Pixels, PluginError,
-    Property, RendererInfo, RendererKind, RendererPlugin, Scene, SceneInput,
+    knob, Command, Feature, Features, InitOptions, KnobKind, KnobSetting, KnobSpec, KnobValue,
+    PixelFormat, Pixels, PluginError, Property, RendererInfo, RendererKind, RendererPlugin, Scene,
+    SceneInput,
 };
 
 thread_local! {
@@ -450,7 +456,16 @@ impl RendererPlugin for ThorVg {
             kind: RendererKind::CPU,
             input: SceneInput::SCENE,
             features: supported_features(),
-            knobs: Default::default(),
+            knobs: vec![KnobSpec {
+                name: "loader".into(),
+                doc: "draw the host's display list, or parse the SVG with ThorVG's own loader"
+                    .into(),
+                kind: KnobKind::Choice {
+                    choices: vec!["display-list".into(), "svg".into()].into(),
+                    default: 0,
+                },
+            }]
+            .into(),
         }
     }
 
@@ -467,7 +482,7 @@ impl RendererPlugin for ThorVg {
         scene: &Scene,
         width: u32,
         height: u32,
-        _knobs: &[KnobSetting],
+        knobs: &[KnobSetting],
     ) -> Result<(), PluginError> {
         let canvas = self
             .canvas
@@ -489,6 +504,21 @@ impl RendererPlugin for ThorVg {
             }
             .map_err(|e| tvg_err("target", e))?;
             self.size = (width, height);
+        }
+        if matches!(knob(knobs, "loader"), Some(KnobValue::Text(t)) if t.as_str() == "svg") {
+            let e = |e| tvg_err("svg loader", e);
+            let mut picture = engine()?.picture().map_err(e)?;
+            picture
+                .load_data(
+                    &scene.svg,
+                    tvg::MimeType::Svg,
+                    Some(scene.base_dir.as_str()),
+                )
+                .map_err(e)?;
+            picture.set_size(width as f32, height as f32).map_err(e)?;
+            canvas.add(picture).map_err(e)?;
+            self.paints = 1;
+            return Ok(());
         }
         let mut b = Builder {
             scene,
