@@ -312,7 +312,7 @@ static cairo_surface_t *mask_coverage(const frame *f, int32_t index)
     cairo_rectangle(cr, m->x, m->y, m->width, m->height);
     cairo_identity_matrix(cr);
     cairo_clip(cr);
-    size_t no_images = (size_t)-1; /* images inside masks are not drawn */
+    size_t no_images = (size_t)-1; /* masks with images are refused in prepare */
     draw_list(cr, f, m->commands, m->command_count, &no_images);
     cairo_destroy(cr);
     cairo_surface_flush(content);
@@ -497,6 +497,12 @@ static int prepare(void *self, const vgpu_scene *scene, uint32_t width, uint32_t
                  knobs[i].int_value < 5)
             r->antialias = modes[knobs[i].int_value];
     }
+    /* Mask content is drawn from the scene at render time, without the image surfaces built
+     * here for the main list: refuse rather than draw such a mask wrong. */
+    for (size_t m = 0; m < scene->mask_count; m++)
+        for (size_t i = 0; i < scene->masks[m].command_count; i++)
+            if (scene->masks[m].commands[i].kind == VGPU_CMD_IMAGE)
+                return fail(err, VGPU_ERR_UNSUPPORTED, "needs an image inside a mask");
     release(r);
     r->scene = scene;
     if (!r->target || r->width != width || r->height != height) {

@@ -360,6 +360,12 @@ int prepare(void *self, const vgpu_scene *scene, uint32_t width, uint32_t height
         for (size_t i = 0; i < knob_count; i++)
             if (std::strcmp(knobs[i].name, "antialias") == 0)
                 r->antialias = knobs[i].int_value != 0;
+        /* Mask content is drawn without the main list's images: refuse such masks rather
+         * than draw them wrong. */
+        for (size_t m = 0; m < scene->mask_count; m++)
+            for (size_t i = 0; i < scene->masks[m].command_count; i++)
+                if (scene->masks[m].commands[i].kind == VGPU_CMD_IMAGE)
+                    return fail(err, VGPU_ERR_UNSUPPORTED, "needs an image inside a mask");
         r->scene = scene;
         if (r->target.isNull() || r->width != (int)width || r->height != (int)height) {
             r->target = QImage((int)width, (int)height, QImage::Format_ARGB32_Premultiplied);
