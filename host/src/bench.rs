@@ -64,13 +64,15 @@ fn direct_round(
     Ok(estimate(&samples).expect("frames > 0").median)
 }
 
-/// Wet-frame median (ns) of `plugin` rendering the scene through a worker.
+/// Wet-frame median and cold frame (ns) of `plugin` rendering the scene through a worker,
+/// sandboxed or not.
 fn worker_round(
     plugin: &LoadedPlugin,
     scenes: &[SceneEntry],
     size: u32,
     samples: SampleCounts,
-) -> Result<f64> {
+    sandboxed: bool,
+) -> Result<(f64, f64)> {
     let plugins = std::slice::from_ref(plugin);
     let jobs = plan::plan_render(
         plugins,
@@ -95,11 +97,16 @@ fn worker_round(
         monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),
+        sandbox: if sandboxed {
+            crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default())
+        } else {
+            crate::sandbox::Setting::Off
+        },
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
     let row = &rows[0];
-    match &row.wet {
-        Some(e) if row.is_ok() => Ok(e.median),
+    match (&row.wet, row.cold_render_ns) {
+        (Some(e), Some(cold)) if row.is_ok() => Ok((e.median, cold as f64)),
         _ => bail!("{} failed: {}", row.label.plugin, row.status),
     }
 }
@@ -174,35 +181,63 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
         samples.wet, args.rounds
     );
+    let sandbox = crate::sandbox::Setting::for_scenes(&scenes, &SceneOptions::default());
+    let sandboxed = sandbox.policy().is_some();
+    println!("sandbox: {}", sandbox.describe());
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
-    t.set_header([
+    let mut header = vec![
         "round",
         "in-process ms",
         "worker ms",
         "ratio",
         "null plugin ns/frame",
-    ]);
+    ];
+    if sandboxed {
+        header.extend([
+            "unconfined worker ms",
+            "sandbox ratio",
+            "cold ms (boxed / not)",
+        ]);
+    }
+    t.set_header(header);
     let (mut direct, mut worker, mut nulls, mut ratios) = (vec![], vec![], vec![], vec![]);
+    let (mut free, mut box_ratios, mut colds, mut free_colds) = (vec![], vec![], vec![], vec![]);
     let mut csv_rows = vec![];
     for round in 0..args.rounds.max(1) {
         let d = direct_round(&svg, &base, w, h, samples.warmup, samples.wet)?;
-        let wk = worker_round(&resvg, &scenes, args.size, samples)?;
-        let n = worker_round(&null, &scenes, args.size, samples)?;
-        t.add_row([
+        let (wk, cold) = worker_round(&resvg, &scenes, args.size, samples, sandboxed)?;
+        let (n, _) = worker_round(&null, &scenes, args.size, samples, sandboxed)?;
+        let mut line = vec![
             round.to_string(),
             format!("{:.3}", d / 1e6),
             format!("{:.3}", wk / 1e6),
             format!("{:.4}", wk / d),
             format!("{n:.0}"),
-        ]);
-        csv_rows.push([
+        ];
+        let mut record = vec![
             round.to_string(),
             d.to_string(),
             wk.to_string(),
             (wk / d).to_string(),
             n.to_string(),
-        ]);
+        ];
+        if sandboxed {
+            // The same worker path unconfined, in the same round.
+            let (f, free_cold) = worker_round(&resvg, &scenes, args.size, samples, false)?;
+            line.extend([
+                format!("{:.3}", f / 1e6),
+                format!("{:.4}", wk / f),
+                format!("{:.3} / {:.3}", cold / 1e6, free_cold / 1e6),
+            ]);
+            record.extend([f.to_string(), (wk / f).to_string()]);
+            free.push(f);
+            box_ratios.push(wk / f);
+            colds.push(cold);
+            free_colds.push(free_cold);
+        }
+        t.add_row(line);
+        csv_rows.push(record);
         direct.push(d);
         worker.push(wk);
         nulls.push(n);
@@ -218,21 +253,43 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         med(&mut nulls),
         med(&mut ratios),
     );
-    t.add_row([
+    let mut line = vec![
         "median".into(),
         format!("{:.3}", d / 1e6),
         format!("{:.3}", wk / 1e6),
         format!("{r:.4}"),
         format!("{n:.0}"),
-    ]);
+    ];
+    let sandbox_ratio = sandboxed.then(|| {
+        let (f, b, c, fc) = (
+            med(&mut free),
+            med(&mut box_ratios),
+            med(&mut colds),
+            med(&mut free_colds),
+        );
+        line.extend([
+            format!("{:.3}", f / 1e6),
+            format!("{b:.4}"),
+            format!("{:.3} / {:.3}", c / 1e6, fc / 1e6),
+        ]);
+        b
+    });
+    t.add_row(line);
     println!("{t}");
     let verdict = if r <= 1.05 { "within" } else { "OVER" };
     println!(
         "worker / in-process wet-frame median ratio: {r:.4} ({verdict} the 1.05 target); null plugin: {n:.0} ns per frame"
     );
+    if let Some(b) = sandbox_ratio {
+        println!("sandboxed / unconfined worker wet-frame median ratio: {b:.4}");
+    }
     if let Some(path) = &args.csv {
         let mut w = csv::Writer::from_path(path)?;
-        w.write_record(["round", "in_process_ns", "worker_ns", "ratio", "null_ns"])?;
+        let mut header = vec!["round", "in_process_ns", "worker_ns", "ratio", "null_ns"];
+        if sandboxed {
+            header.extend(["unconfined_worker_ns", "sandbox_ratio"]);
+        }
+        w.write_record(header)?;
         for row in csv_rows {
             w.write_record(row)?;
         }
@@ -354,6 +411,7 @@ fn lyon_worker_round(
         monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),
+        sandbox: crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default()),
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
     let row = &rows[0];

@@ -226,8 +226,11 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
     write_scenes(scenes.path())?;
     let out = tempfile::tempdir()?;
     let exe = std::env::current_exe()?;
-    let status = Command::new(exe)
-        .arg("run")
+    let mut cmd = Command::new(exe);
+    if crate::sandbox::disabled() {
+        cmd.arg("--no-sandbox");
+    }
+    cmd.arg("run")
         .arg("--plugin")
         .arg(&path)
         .args(["--suite", suite, "--assets"])
@@ -244,9 +247,14 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
         .args(["--tess-samples", "2"])
         .arg("--out")
         .arg(out.path())
-        .stdout(std::process::Stdio::null())
-        .status()
-        .context("cannot start `host run` for the checks")?;
+        .stdout(std::process::Stdio::null());
+    // A group of its own, registered, so the run's children are killed with it.
+    let mut run = crate::process::Group::spawn(&mut cmd)
+        .context("cannot start `host run` for the checks")?
+        .group;
+    let status = run
+        .wait_exit(std::time::Duration::from_secs(30 * 86_400))
+        .context("`host run` for the checks did not end")?;
     if !status.success() {
         bail!("`host run` for the checks failed ({status})");
     }

@@ -44,6 +44,10 @@ pub struct PluginArgs {
     /// Do not search the workspace's plugins/ and target/ folders.
     #[arg(long, global = true)]
     pub no_workspace_plugins: bool,
+    /// Run plugins unconfined: no Landlock sandbox, no network namespace (the run and
+    /// `run.json` say so).
+    #[arg(long, global = true)]
+    pub no_sandbox: bool,
 }
 
 /// The subcommands.
@@ -519,6 +523,13 @@ pub struct WorkerArgs {
     /// Serve a monitor plugin's polls.
     #[arg(long, conflicts_with = "probe")]
     pub monitor: bool,
+    /// Enter this sandbox (a JSON policy) before loading the plugin.
+    #[arg(long, value_parser = parse_policy)]
+    pub sandbox: Option<crate::sandbox::Policy>,
+}
+
+fn parse_policy(s: &str) -> Result<crate::sandbox::Policy, String> {
+    serde_json::from_str(s).map_err(|e| format!("not a sandbox policy: {e}"))
 }
 
 fn parse_knob(s: &str) -> Result<(String, String), String> {
@@ -604,6 +615,12 @@ impl SceneArgs {
 
 /// Runs the parsed command line.
 pub fn execute(cli: Cli) -> Result<()> {
+    if cli.plugins.no_sandbox {
+        crate::sandbox::disable();
+    }
+    if !matches!(cli.command, Commands::Worker(_)) {
+        crate::process::adopt_orphans();
+    }
     match cli.command {
         Commands::List(args) => list(&cli.plugins, &args),
         Commands::Run(args) => run(&cli.plugins, &args),
@@ -634,9 +651,13 @@ pub fn execute(cli: Cli) -> Result<()> {
                 bail!("{} does not pass its checks", args.path.display())
             }
         }
-        Commands::Worker(args) if args.probe => crate::worker::probe(&args.plugin_file),
-        Commands::Worker(args) if args.monitor => crate::worker::monitor(&args.plugin_file),
-        Commands::Worker(args) => crate::worker::run(&args.plugin_file),
+        Commands::Worker(args) if args.probe => {
+            crate::worker::probe(&args.plugin_file, args.sandbox.as_ref())
+        }
+        Commands::Worker(args) if args.monitor => {
+            crate::worker::monitor(&args.plugin_file, args.sandbox.as_ref())
+        }
+        Commands::Worker(args) => crate::worker::run(&args.plugin_file, args.sandbox.as_ref()),
     }
 }
 
@@ -769,6 +790,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
+        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &options),
     };
     let rows = run_tool_jobs(&renderers, &scenes, &jobs, run_options)?;
     let outcomes: Vec<conf::Outcome> = rows
@@ -948,6 +970,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         run_dir: run_dir.clone(),
         save_images: false,
         accuracy: false,
+        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
         tess_samples: 0,
         tess_warmup: 0,
@@ -1098,6 +1121,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         run_dir: run_dir.clone(),
         save_images: true,
         accuracy: true,
+        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
         tess_samples: 3,
         tess_warmup: 0,
@@ -1732,6 +1756,9 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             (run_dir, info, Vec::new())
         }
     };
+    let sandbox = crate::sandbox::Setting::for_scenes(&scenes, &args.scenes.options());
+    eprintln!("host: sandbox: {}", sandbox.describe());
+    info.options.insert("sandbox".into(), sandbox.describe());
     info.write(&run_dir)?;
     let profile: Vec<report::ProfileLine<'_>> = scenes
         .iter()
@@ -1756,6 +1783,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         // A second Ctrl-C while the first is being handled ends the host at once.
         let _ = ctrlc::set_handler(move || {
             if flag.swap(true, Ordering::SeqCst) {
+                crate::process::kill_all();
                 std::process::exit(130);
             }
         });
@@ -1787,6 +1815,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         },
         memory_limit,
         interrupt,
+        sandbox,
     };
     let mut files_out = FileReporter::resume(&run_dir, &done)?;
     let mut terminal = TerminalReporter::new();

@@ -196,7 +196,9 @@ pub fn outcome(row: &Row, case: &TestCase, run_dir: &Path) -> Outcome {
                 None => Verdict::Error,
             }
         }
-        "crashed" | "aborted" | "exited" | "out of memory" => Verdict::Crashed,
+        "crashed" | "aborted" | "exited" | "out of memory" | "stopped" | "too many processes" => {
+            Verdict::Crashed
+        }
         "timed out" => Verdict::TimedOut,
         "unsupported" => Verdict::Unsupported,
         _ => Verdict::Error,

@@ -47,6 +47,12 @@ pub enum Event<'a> {
         /// Why.
         reason: String,
     },
+    /// Something a user should know about a job that its status does not say on its own:
+    /// what the sandbox denied, processes a plugin left behind.
+    Warned {
+        /// One line.
+        message: &'a str,
+    },
     /// The run ended.
     RunFinished {
         /// Every finished row, in job order.

@@ -17,6 +17,8 @@ pub mod generate;
 pub mod plan;
 pub mod protocol;
 pub mod monitor;
+pub mod process;
+pub mod sandbox;
 pub mod runner;
 pub mod worker;
 pub mod trace;

@@ -15,7 +15,7 @@ use vgpu_plugin_api::{
 
 use std::io::Read;
 use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
@@ -403,35 +403,37 @@ pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
     }
     let failed = |status: String| LoadError::ProbeFailed { status };
     let exe = std::env::current_exe().map_err(|e| failed(e.to_string()))?;
-    let mut child = Command::new(exe)
-        .args(["worker", "--probe", "--plugin-file"])
+    let mut cmd = Command::new(exe);
+    cmd.args(["worker", "--probe", "--plugin-file"])
         .arg(&candidate.path)
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
+        .stderr(Stdio::null());
+    if let Some(policy) = crate::sandbox::probe_policy(&candidate.path) {
+        cmd.arg("--sandbox")
+            .arg(serde_json::to_string(&policy).map_err(|e| failed(e.to_string()))?);
+    }
+    let spawned = crate::process::Group::spawn(&mut cmd)
         .map_err(|e| failed(format!("cannot start probe: {e}")))?;
-    let mut stdout = child.stdout.take().expect("piped stdout");
+    let mut group = spawned.group;
+    let mut stdout = spawned.stdout.expect("piped stdout");
     let reader = std::thread::spawn(move || {
         let mut text = String::new();
         let _ = stdout.read_to_string(&mut text);
         text
     });
-    let deadline = Instant::now() + PROBE_TIMEOUT;
-    let status = loop {
-        match child.try_wait() {
-            Ok(Some(status)) => break status,
-            Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(2)),
-            _ => {
-                let _ = child.kill();
-                let _ = child.wait();
-                return Err(failed(format!(
-                    "timed out after {} s",
-                    PROBE_TIMEOUT.as_secs()
-                )));
-            }
+    // Wait for the probe itself, then kill its group: a child it forked would hold the pipe.
+    let status = match group.wait_exit(PROBE_TIMEOUT) {
+        Some(status) => status,
+        None => {
+            group.kill();
+            return Err(failed(format!(
+                "timed out after {} s",
+                PROBE_TIMEOUT.as_secs()
+            )));
         }
     };
+    group.kill();
     let text = reader.join().unwrap_or_default();
     let reply: Option<Result<Probe, LoadError>> =
         text.lines().find_map(|l| serde_json::from_str(l).ok());

@@ -47,6 +47,12 @@ pub enum Status {
     TimedOut(u64),
     /// The worker ran out of memory.
     OutOfMemory,
+    /// The worker was stopped by this signal (`SIGSTOP`, `SIGTSTP`) and killed.
+    Stopped(String),
+    /// The worker's process group grew past this many processes (a fork bomb) and was killed.
+    TooManyProcesses(usize),
+    /// The job returned but the plugin left work running (a busy thread); said how.
+    LeftRunning(String),
     /// The plugin's output broke the contract.
     InvalidOutput(String),
     /// The scene needs features the renderer lacks.
@@ -66,6 +72,13 @@ impl std::fmt::Display for Status {
             Status::Exited(code) => write!(f, "exited {code}"),
             Status::TimedOut(s) => write!(f, "timed out after {s} s"),
             Status::OutOfMemory => f.write_str("out of memory"),
+            Status::Stopped(sig) => write!(f, "stopped ({sig})"),
+            Status::TooManyProcesses(n) => write!(
+                f,
+                "too many processes: {n} in the worker's group, over the limit of {}",
+                crate::process::MAX_PROCESSES
+            ),
+            Status::LeftRunning(what) => write!(f, "left running: {what}"),
             Status::InvalidOutput(m) => write!(f, "invalid output: {m}"),
             Status::Unsupported(needs) => write!(f, "unsupported: needs {}", needs.join(", ")),
             Status::UnsupportedBy(reason) => write!(f, "unsupported: {reason}"),
@@ -85,6 +98,9 @@ impl Status {
             Status::Exited(_) => "exited",
             Status::TimedOut(_) => "timed out",
             Status::OutOfMemory => "out of memory",
+            Status::Stopped(_) => "stopped",
+            Status::TooManyProcesses(_) => "too many processes",
+            Status::LeftRunning(_) => "left running",
             Status::InvalidOutput(_) => "invalid output",
             Status::Unsupported(_) | Status::UnsupportedBy(_) => "unsupported",
         }

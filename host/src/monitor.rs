@@ -18,7 +18,7 @@
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, ChildStdout};
+use std::process::{ChildStdin, ChildStdout};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Barrier};
 use std::thread::JoinHandle;
@@ -355,7 +355,7 @@ const PLUGIN_POLL_LIMIT: Duration = Duration::from_secs(1);
 /// A monitor plugin, polled in a process of its own (`host worker --monitor`), so that a
 /// plugin that crashes or hangs costs its samples and nothing else.
 struct Plugin {
-    child: Child,
+    group: crate::process::Group,
     stdin: ChildStdin,
     stdout: BufReader<ChildStdout>,
     channels: Vec<String>,
@@ -364,15 +364,22 @@ struct Plugin {
 }
 
 impl Plugin {
-    fn spawn(file: &Path, stderr_log: &Path) -> Result<Plugin, String> {
+    fn spawn(
+        file: &Path,
+        stderr_log: &Path,
+        sandbox: Option<(&crate::sandbox::Policy, &Path)>,
+    ) -> Result<Plugin, String> {
         let fail = |e: std::io::Error| format!("cannot start its worker: {e}");
-        let mut cmd = crate::runner::worker_command(stderr_log).map_err(fail)?;
+        let policy = sandbox.map(|(p, temp)| p.with(file, &[temp]));
+        let mut cmd =
+            crate::runner::worker_command(stderr_log, policy.as_ref(), sandbox.map(|s| s.1))
+                .map_err(fail)?;
         cmd.arg("--monitor").arg("--plugin-file").arg(file);
-        let mut child = cmd.spawn().map_err(fail)?;
-        let stdin = child.stdin.take().expect("piped stdin");
-        let stdout = BufReader::new(child.stdout.take().expect("piped stdout"));
+        let spawned = crate::process::Group::spawn(&mut cmd).map_err(fail)?;
+        let stdin = spawned.stdin.expect("piped stdin");
+        let stdout = BufReader::new(spawned.stdout.expect("piped stdout"));
         let mut plugin = Plugin {
-            child,
+            group: spawned.group,
             stdin,
             stdout,
             channels: Vec::new(),
@@ -413,12 +420,14 @@ impl Plugin {
     /// Kills the worker; returns `why` with how it ended.
     fn stop(&mut self, why: &str) -> String {
         std::thread::sleep(Duration::from_millis(20));
-        let ended = match self.child.try_wait() {
-            Ok(Some(status)) => Some(crate::runner::status_from_exit(status)),
-            _ => None,
+        let ended = match self.group.state() {
+            crate::process::State::Exited(status) => Some(crate::runner::status_from_exit(status)),
+            crate::process::State::Stopped(sig) => Some(crate::measure::Status::Stopped(
+                crate::process::signal_name(sig),
+            )),
+            crate::process::State::Running => None,
         };
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.group.kill();
         let why = match ended {
             Some(status) => format!("{why} ({status})"),
             None => why.to_string(),
@@ -462,13 +471,6 @@ impl Source for Plugin {
     }
 }
 
-impl Drop for Plugin {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
-
 struct State {
     name: String,
     /// `monitor `name``, with the plugin file for a plugin.
@@ -487,7 +489,11 @@ pub struct MonitorSet {
 impl MonitorSet {
     /// Opens the monitors of `specs` (resolved by [`resolve`]). A monitor that cannot start is
     /// left out; the returned lines say why, one per monitor.
-    pub fn open(specs: &[MonitorSpec], log_dir: &Path) -> (MonitorSet, Vec<String>) {
+    pub fn open(
+        specs: &[MonitorSpec],
+        log_dir: &Path,
+        sandbox: Option<(&crate::sandbox::Policy, &Path)>,
+    ) -> (MonitorSet, Vec<String>) {
         // SAFETY: sysconf has no preconditions.
         let ticks_per_s = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;
         let mut notes = Vec::new();
@@ -504,7 +510,7 @@ impl MonitorSet {
                 ("gpu", None) => Gpu::open().map(|g| Box::new(g) as Box<dyn Source>),
                 (_, Some(file)) => {
                     let log = log_dir.join(format!("monitor-{}.stderr.log", spec.name));
-                    Plugin::spawn(file, &log)
+                    Plugin::spawn(file, &log, sandbox)
                         .map(|p| Box::new(p) as Box<dyn Source>)
                         .map_err(|e| {
                             format!("monitor `{}` ({}) left out: {e}", spec.name, file.display())
@@ -723,6 +729,7 @@ mod tests {
                 MonitorSpec::builtin("mem", 50.0),
             ],
             Path::new("/nonexistent"),
+            None,
         );
         assert!(notes.is_empty(), "{notes:?}");
         let mut set = set;
@@ -745,6 +752,7 @@ mod tests {
         let (set, notes) = MonitorSet::open(
             &[MonitorSpec::builtin("gpu", 10.0)],
             Path::new("/nonexistent"),
+            None,
         );
         if set.is_empty() {
             assert_eq!(notes.len(), 1);

@@ -236,7 +236,12 @@ pub struct Failure {
 )]
 pub enum Reply {
     /// The worker loaded its plugin and waits for jobs.
-    Ready,
+    Ready {
+        /// What its sandbox enforces (`landlock ABI 7, network namespace (privileged)`), when it
+        /// entered one.
+        #[serde(default)]
+        sandbox: Option<String>,
+    },
     /// The worker could not load its plugin.
     LoadFailed {
         /// Why.

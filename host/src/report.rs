@@ -1350,7 +1350,7 @@ impl Reporter for TerminalReporter {
                     }
                 }
             }
-            Event::MonitorStopped { message } => {
+            Event::MonitorStopped { message } | Event::Warned { message } => {
                 self.bar.suspend(|| eprintln!("host: {message}"));
             }
             Event::WorkerLost { plugin, reason } => {

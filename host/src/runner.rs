@@ -5,9 +5,9 @@ use std::collections::HashMap;
 use std::fs::File;
 use std::io::{BufRead, BufReader, BufWriter, Write};
 use std::io::{Read, Seek, SeekFrom};
-use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::os::unix::process::ExitStatusExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, ChildStdin, Command, ExitStatus, Stdio};
+use std::process::{ChildStdin, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::sync::Arc;
@@ -19,6 +19,7 @@ use crate::event::{Event, Reporter};
 use crate::load::LoadedPlugin;
 use crate::measure::{Row, Status};
 use crate::plan::{Job, JobKind, SceneEntry};
+use crate::process::{ForkWatch, Group, State};
 use crate::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
 
 /// Options of a run's execution.
@@ -50,6 +51,8 @@ pub struct RunOptions {
     pub memory_limit: Option<u64>,
     /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
     pub interrupt: Arc<AtomicBool>,
+    /// Whether workers are sandboxed, and how.
+    pub sandbox: crate::sandbox::Setting,
 }
 
 /// How often a running job's worker is checked (memory, interrupt).
@@ -127,69 +130,57 @@ enum Line {
 
 /// A live worker process.
 struct Worker {
-    child: Child,
+    group: Group,
     stdin: BufWriter<ChildStdin>,
     replies: Receiver<Line>,
-}
-
-/// Signal number to name.
-pub fn signal_name(sig: i32) -> String {
-    let name = match sig {
-        libc::SIGSEGV => "SIGSEGV",
-        libc::SIGBUS => "SIGBUS",
-        libc::SIGILL => "SIGILL",
-        libc::SIGFPE => "SIGFPE",
-        libc::SIGABRT => "SIGABRT",
-        libc::SIGKILL => "SIGKILL",
-        libc::SIGTERM => "SIGTERM",
-        libc::SIGINT => "SIGINT",
-        libc::SIGPIPE => "SIGPIPE",
-        libc::SIGTRAP => "SIGTRAP",
-        libc::SIGSYS => "SIGSYS",
-        _ => return format!("signal {sig}"),
-    };
-    name.to_string()
 }
 
 /// The status of a worker that ended on its own.
 pub fn status_from_exit(status: ExitStatus) -> Status {
     match (status.signal(), status.code()) {
         (Some(libc::SIGABRT), _) => Status::Aborted,
-        (Some(sig), _) => Status::Crashed(signal_name(sig)),
+        (Some(sig), _) => Status::Crashed(crate::process::signal_name(sig)),
         (None, Some(code)) => Status::Exited(code),
         (None, None) => Status::Crashed("unknown".into()),
     }
 }
 
-/// A `host worker` command: stdin and stdout piped, stderr appended to `stderr_log`, in a
-/// process group of its own, and killed when the host dies.
-pub fn worker_command(stderr_log: &Path) -> std::io::Result<Command> {
+/// A `host worker` command: stdin and stdout piped, stderr appended to `stderr_log`, and
+/// with `policy` the sandbox it must enter first. Spawn it with
+/// [`Group::spawn`](crate::process::Group::spawn): a process group of its own that dies with
+/// the host.
+pub fn worker_command(
+    stderr_log: &Path,
+    policy: Option<&crate::sandbox::Policy>,
+    temp: Option<&Path>,
+) -> std::io::Result<Command> {
     let log = File::options().create(true).append(true).open(stderr_log)?;
     let mut cmd = Command::new(std::env::current_exe()?);
     cmd.arg("worker")
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::from(log));
-    // SAFETY: only async-signal-safe calls between fork and exec.
-    unsafe {
-        cmd.pre_exec(|| {
-            // Own process group: a terminal's Ctrl-C reaches the host, which then stops the
-            // worker itself; and the worker dies with the host, even on SIGKILL.
-            libc::setpgid(0, 0);
-            libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGKILL);
-            Ok(())
-        });
+    if let Some(p) = policy {
+        cmd.arg("--sandbox").arg(serde_json::to_string(p)?);
+    }
+    if let Some(t) = temp {
+        cmd.env("TMPDIR", t);
     }
     Ok(cmd)
 }
 
 impl Worker {
-    fn spawn(plugin: &Path, stderr_log: &Path) -> std::io::Result<Worker> {
-        let mut cmd = worker_command(stderr_log)?;
+    fn spawn(
+        plugin: &Path,
+        stderr_log: &Path,
+        policy: Option<&crate::sandbox::Policy>,
+        temp: Option<&Path>,
+    ) -> std::io::Result<Worker> {
+        let mut cmd = worker_command(stderr_log, policy, temp)?;
         cmd.arg("--plugin-file").arg(plugin);
-        let mut child = cmd.spawn()?;
-        let stdout = child.stdout.take().expect("piped stdout");
-        let stdin = BufWriter::new(child.stdin.take().expect("piped stdin"));
+        let spawned = Group::spawn(&mut cmd)?;
+        let stdout = spawned.stdout.expect("piped stdout");
+        let stdin = BufWriter::new(spawned.stdin.expect("piped stdin"));
         let (tx, rx) = mpsc::channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines() {
@@ -205,7 +196,7 @@ impl Worker {
             let _ = tx.send(Line::Closed);
         });
         Ok(Worker {
-            child,
+            group: spawned.group,
             stdin,
             replies: rx,
         })
@@ -217,26 +208,19 @@ impl Worker {
         self.stdin.flush()
     }
 
-    /// Kills the process (if still alive) and reaps it.
+    /// Kills the worker's whole group and reaps it.
     fn kill(mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
+        self.group.kill();
     }
 
-    /// Reaps a worker whose output closed, giving it a moment to exit.
+    /// The status of a worker whose channel closed or that exited, giving it a moment to exit;
+    /// everything it started is killed.
     fn reap(mut self) -> Status {
-        let deadline = Instant::now() + Duration::from_secs(5);
-        loop {
-            match self.child.try_wait() {
-                Ok(Some(status)) => return status_from_exit(status),
-                Ok(None) if Instant::now() < deadline => {
-                    std::thread::sleep(Duration::from_millis(10))
-                }
-                _ => {
-                    self.kill();
-                    return Status::Error("worker closed its channel but did not exit".into());
-                }
-            }
+        let status = self.group.wait_exit(Duration::from_secs(5));
+        self.group.kill();
+        match status {
+            Some(status) => status_from_exit(status),
+            None => Status::Error("worker closed its channel but did not exit".into()),
         }
     }
 }
@@ -264,6 +248,12 @@ pub struct Runner<'a> {
     monitors: Option<crate::monitor::MonitorSet>,
     /// What the monitors saw during the last job: samples, missed deadlines, failures.
     last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize, Vec<String>)>,
+    /// Workers' temp dirs (sandboxed workers write nowhere else).
+    work_dir: tempfile::TempDir,
+    /// When the last job's worker answered, and its CPU time then.
+    finished_at: Option<(Instant, u64)>,
+    /// What each plugin's sandboxed worker said it enforces.
+    sandboxes: HashMap<usize, String>,
 }
 
 impl<'a> Runner<'a> {
@@ -274,10 +264,14 @@ impl<'a> Runner<'a> {
         options: RunOptions,
     ) -> std::io::Result<Self> {
         std::fs::create_dir_all(options.run_dir.join("workers"))?;
+        crate::process::adopt_orphans();
+        let work_dir = tempfile::Builder::new().prefix("vgpu-work-").tempdir()?;
         let monitors = (!options.monitors.is_empty()).then(|| {
+            let policy = options.sandbox.policy().map(|p| p.for_monitor());
             let (set, notes) = crate::monitor::MonitorSet::open(
                 &options.monitors,
                 &options.run_dir.join("workers"),
+                policy.as_ref().map(|p| (p, work_dir.path())),
             );
             for note in notes {
                 eprintln!("host: {note}");
@@ -299,6 +293,9 @@ impl<'a> Runner<'a> {
             ),
             monitors: monitors.filter(|m| !m.is_empty()),
             last_monitor: None,
+            work_dir,
+            finished_at: None,
+            sandboxes: HashMap::new(),
             options,
         })
     }
@@ -345,31 +342,92 @@ impl<'a> Runner<'a> {
             .join(format!("{safe}-{plugin}.stderr.log"))
     }
 
+    /// The sandbox policy of `plugin`'s worker, and its temp dir, when the sandbox is on.
+    fn worker_policy(
+        &self,
+        plugin: usize,
+    ) -> std::io::Result<Option<(crate::sandbox::Policy, PathBuf)>> {
+        let Some(base) = self.options.sandbox.policy() else {
+            return Ok(None);
+        };
+        let temp = self.work_dir.path().join(format!("worker-{plugin}"));
+        std::fs::create_dir_all(&temp)?;
+        let mut write = vec![temp.as_path()];
+        let images = self.plugins[plugin]
+            .renderer
+            .as_ref()
+            .map(|r| self.options.run_dir.join("images").join(r.name.as_str()));
+        if let (true, Some(dir)) = (self.options.save_images, &images) {
+            std::fs::create_dir_all(dir)?;
+            write.push(dir);
+        }
+        let mut policy = base.with(&self.plugins[plugin].path, &write);
+        policy.read.push(self.scene_dir.path().to_path_buf());
+        Ok(Some((policy, temp)))
+    }
+
     /// A ready worker for `plugin`, started if needed.
     fn worker(&mut self, plugin: usize) -> Result<&mut Worker, Lost> {
         if !self.workers.contains_key(&plugin) {
             let log = self.stderr_log(plugin);
-            let w = Worker::spawn(&self.plugins[plugin].path, &log).map_err(|e| {
+            let from = std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0);
+            let cannot = |e: std::io::Error| {
                 Lost::Died(
                     Status::Error(format!("cannot start worker: {e}")),
                     Some(Stage::Load),
                 )
-            })?;
-            match w.replies.recv_timeout(self.options.timeout) {
-                Ok(Line::Reply(Reply::Ready)) => {}
-                Ok(Line::Reply(Reply::LoadFailed { message })) => {
+            };
+            let policy = self.worker_policy(plugin).map_err(cannot)?;
+            let mut w = Worker::spawn(
+                &self.plugins[plugin].path,
+                &log,
+                policy.as_ref().map(|p| &p.0),
+                policy.as_ref().map(|p| p.1.as_path()),
+            )
+            .map_err(cannot)?;
+            let deadline = Instant::now() + self.options.timeout;
+            let first = loop {
+                match w.replies.recv_timeout(POLL) {
+                    Ok(line) => break Some(line),
+                    Err(RecvTimeoutError::Disconnected) => break Some(Line::Closed),
+                    Err(RecvTimeoutError::Timeout) => {}
+                }
+                match w.group.state() {
+                    // Gone without a word (a child may hold its pipe open).
+                    State::Exited(_) => break w.replies.try_recv().ok().or(Some(Line::Closed)),
+                    State::Stopped(sig) => {
+                        w.kill();
+                        return Err(Lost::Died(
+                            Status::Stopped(crate::process::signal_name(sig)),
+                            Some(Stage::Load),
+                        ));
+                    }
+                    State::Running if Instant::now() >= deadline => break None,
+                    State::Running => {}
+                }
+            };
+            match first {
+                Some(Line::Reply(Reply::Ready { sandbox })) => {
+                    if let Some(s) = sandbox {
+                        self.sandboxes.insert(plugin, s);
+                    }
+                }
+                Some(Line::Reply(Reply::LoadFailed { message })) => {
                     w.kill();
                     return Err(Lost::Died(Status::Error(message), Some(Stage::Load)));
                 }
-                Ok(Line::Closed) => return Err(Lost::Died(w.reap(), Some(Stage::Load))),
-                Ok(_) => {
+                Some(Line::Closed) => {
+                    let status = w.reap();
+                    return Err(self.died(status, Some(Stage::Load), &log, from));
+                }
+                Some(_) => {
                     w.kill();
                     return Err(Lost::Died(
                         Status::Error("worker protocol error at start".into()),
                         Some(Stage::Load),
                     ));
                 }
-                Err(_) => {
+                None => {
                     w.kill();
                     return Err(Lost::Died(
                         Status::TimedOut(self.options.timeout.as_secs()),
@@ -420,7 +478,7 @@ impl<'a> Runner<'a> {
         let log = self.stderr_log(job.plugin);
         let log_start = std::fs::metadata(&log).map(|m| m.len()).unwrap_or(0);
         let worker = self.worker(job.plugin)?;
-        let pid = worker.child.id();
+        let pid = worker.group.id();
         // Monitors start together with the job (a barrier inside `start`).
         let monitors = self.monitors.take().map(|m| m.start(pid));
         let worker = self.workers.get_mut(&job.plugin).expect("worker present");
@@ -432,6 +490,7 @@ impl<'a> Runner<'a> {
             return Err(self.died(w.reap(), Some(Stage::Load), &log, log_start));
         }
         let mut stage = None;
+        let mut forks = ForkWatch::new();
         let result = loop {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
@@ -440,7 +499,7 @@ impl<'a> Runner<'a> {
             }
             let worker = self.workers.get_mut(&job.plugin).expect("worker present");
             if let (Some(limit), Some(rss)) =
-                (self.options.memory_limit, resident_bytes(worker.child.id()))
+                (self.options.memory_limit, resident_bytes(worker.group.id()))
             {
                 if rss > limit {
                     let w = self.workers.remove(&job.plugin).expect("worker present");
@@ -448,14 +507,40 @@ impl<'a> Runner<'a> {
                     break Err(Lost::Died(Status::OutOfMemory, stage));
                 }
             }
+            if let Some(n) = forks.over_limit(&worker.group) {
+                let w = self.workers.remove(&job.plugin).expect("worker present");
+                w.kill();
+                break Err(Lost::Died(Status::TooManyProcesses(n), stage));
+            }
             if started.elapsed() >= timeout {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
                 w.kill();
                 break Err(Lost::Died(Status::TimedOut(timeout.as_secs()), stage));
             }
-            match worker.replies.recv_timeout(POLL) {
+            let line = match worker.replies.recv_timeout(POLL) {
+                Ok(line) => Ok(line),
+                // The worker's death is read from the process, not from its pipe: a child it
+                // forked may hold the pipe open.
+                Err(RecvTimeoutError::Timeout) => match worker.group.state() {
+                    State::Running => Err(RecvTimeoutError::Timeout),
+                    State::Stopped(sig) => {
+                        let w = self.workers.remove(&job.plugin).expect("worker present");
+                        w.kill();
+                        break Err(Lost::Died(
+                            Status::Stopped(crate::process::signal_name(sig)),
+                            stage,
+                        ));
+                    }
+                    State::Exited(_) => Ok(worker.replies.try_recv().unwrap_or(Line::Closed)),
+                },
+                Err(e) => Err(e),
+            };
+            match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
+                    if let Some(w) = self.workers.get(&job.plugin) {
+                        self.finished_at = w.group.cpu_ns().map(|cpu| (Instant::now(), cpu));
+                    }
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
                 Ok(Line::Reply(_)) | Err(RecvTimeoutError::Timeout) => {}
@@ -506,6 +591,78 @@ impl<'a> Runner<'a> {
             _ => status,
         };
         Lost::Died(refined, stage)
+    }
+
+    /// A failure the sandbox caused, named as such (`sandbox denied reading /etc/shadow: ...`)
+    /// with one line for the terminal.
+    fn sandbox_denial(&self, job: &Job, status: Status, reporter: &mut dyn Reporter) -> Status {
+        let Some(policy) = self.options.sandbox.policy() else {
+            return status;
+        };
+        let message = match &status {
+            Status::Error(m) | Status::Panicked(m) | Status::UnsupportedBy(m) => m,
+            _ => return status,
+        };
+        let Some(denial) = crate::sandbox::explain(message, policy) else {
+            return status;
+        };
+        reporter.event(&Event::Warned {
+            message: &format!("sandbox: {} was {denial}", job.label.plugin),
+        });
+        let explained = format!("sandbox {denial}: {message}");
+        match status {
+            Status::Panicked(_) => Status::Panicked(explained),
+            _ => Status::Error(explained),
+        }
+    }
+
+    /// After a job that reached a worker: processes the plugin left running are killed; a
+    /// worker that keeps a core busy (a thread left spinning) is restarted and the row says
+    /// so; the row records the sandbox the worker ran in.
+    fn audit(&mut self, job: &Job, row: &mut Row, reporter: &mut dyn Reporter) {
+        let finished = self.finished_at.take();
+        let sandbox = match &self.options.sandbox {
+            crate::sandbox::Setting::On(_) => self.sandboxes.get(&job.plugin).cloned(),
+            other => Some(other.short().to_string()),
+        };
+        if let Some(s) = sandbox {
+            row.device.insert("sandbox".into(), s);
+        }
+        let Some(w) = self.workers.get(&job.plugin) else {
+            return;
+        };
+        let strays = w.group.kill_strays();
+        if strays > 0 {
+            row.device.insert(
+                "left_processes".into(),
+                format!("{strays} (killed after the job)"),
+            );
+            reporter.event(&Event::Warned {
+                message: &format!(
+                    "{} left {strays} process{} running after {}; killed",
+                    job.label.plugin,
+                    if strays == 1 { "" } else { "es" },
+                    job.label.scene
+                ),
+            });
+        }
+        let Some((at, cpu)) = finished else {
+            return;
+        };
+        if let Some(share) = crate::process::busy_after_job(&w.group, at, cpu) {
+            let w = self.workers.remove(&job.plugin).expect("worker present");
+            w.kill();
+            let status = Status::LeftRunning(format!(
+                "a thread kept {:.0}% of a core busy after the job returned (worker restarted)",
+                share * 100.0
+            ));
+            reporter.event(&Event::WorkerLost {
+                plugin: &job.label.plugin,
+                reason: format!("{status} (job {}, {})", job.label.job, job.label.scene),
+            });
+            row.status = status.to_string();
+            row.status_kind = status.kind().into();
+        }
     }
 
     /// The last frame of a finished render job against the reference.
@@ -587,6 +744,7 @@ impl<'a> Runner<'a> {
                         Row::tessellated(job.label.clone(), samples, scene)
                     }
                     Err(Lost::Failed(status, stage)) => {
+                        let status = self.sandbox_denial(job, status, reporter);
                         Row::failed(job.label.clone(), &status, Some(stage))
                     }
                     Err(Lost::Interrupted) => {
@@ -594,6 +752,7 @@ impl<'a> Runner<'a> {
                         break;
                     }
                     Err(Lost::Died(status, stage)) => {
+                        let status = self.sandbox_denial(job, status, reporter);
                         reporter.event(&Event::WorkerLost {
                             plugin: &job.label.plugin,
                             reason: format!(
@@ -605,6 +764,9 @@ impl<'a> Runner<'a> {
                     }
                 },
             };
+            if job.settled.is_none() {
+                self.audit(job, &mut row, reporter);
+            }
             if let Ok(s) = &self.scenes[job.scene].loaded {
                 row.parse_ns = Some(s.parse_ns);
                 row.lower_ns = Some(s.lower_ns);
@@ -624,13 +786,7 @@ impl<'a> Runner<'a> {
         }
         for (_, mut w) in self.workers.drain() {
             let _ = w.send(&Request::Exit);
-            let deadline = Instant::now() + Duration::from_secs(2);
-            while Instant::now() < deadline {
-                if let Ok(Some(_)) = w.child.try_wait() {
-                    break;
-                }
-                std::thread::sleep(Duration::from_millis(5));
-            }
+            let _ = w.group.wait_exit(Duration::from_secs(2));
             w.kill();
         }
         rows.sort_by_key(|r| r.label.job);

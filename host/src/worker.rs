@@ -16,6 +16,7 @@ use crate::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
 };
+use crate::sandbox::Policy;
 use crate::trace;
 
 /// Takes the process's stdout for the protocol and points fd 1 at stderr, so a plugin that
@@ -42,11 +43,22 @@ impl Channel {
     }
 }
 
+/// Enters the sandbox, when there is one, before any plugin code runs (and before any thread
+/// starts: Landlock confines the calling thread and those it starts later).
+fn confine(policy: Option<&Policy>) -> Result<Option<String>, String> {
+    policy
+        .map(|p| crate::sandbox::enter(p).map_err(|e| format!("cannot enter the sandbox: {e}")))
+        .transpose()
+}
+
 /// Entry point of `host worker --probe`: loads the plugin, prints one JSON line with what it
 /// provides (or why it was refused), exits.
-pub fn probe(plugin_file: &Path) -> anyhow::Result<()> {
+pub fn probe(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
     let mut channel = BufWriter::new(take_protocol_channel()?);
-    let result = load::probe(plugin_file);
+    let result = match confine(policy) {
+        Ok(_) => load::probe(plugin_file),
+        Err(status) => Err(load::LoadError::ProbeFailed { status }),
+    };
     serde_json::to_writer(&mut channel, &result)?;
     channel.write_all(b"\n")?;
     channel.flush()?;
@@ -55,16 +67,18 @@ pub fn probe(plugin_file: &Path) -> anyhow::Result<()> {
 
 /// Entry point of `host worker --monitor`: loads a monitor plugin, answers each `poll` line on
 /// stdin with one [`MonitorReply`](crate::monitor::MonitorReply) line, exits at end of input.
-pub fn monitor(plugin_file: &Path) -> anyhow::Result<()> {
+pub fn monitor(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
     use crate::monitor::MonitorReply;
     let mut channel = BufWriter::new(take_protocol_channel()?);
+    let confined = confine(policy);
     let mut send = |reply: &MonitorReply| -> std::io::Result<()> {
         serde_json::to_writer(&mut channel, reply)?;
         channel.write_all(b"\n")?;
         channel.flush()
     };
-    let opened = load::open_module(plugin_file)
-        .and_then(load::new_monitor)
+    let opened = confined
+        .and_then(|_| load::open_module(plugin_file).map_err(|e| e.to_string()))
+        .and_then(|m| load::new_monitor(m).map_err(|e| e.to_string()))
         .map_err(|e| e.to_string())
         .and_then(|m| {
             let m = m.ok_or_else(|| "the plugin provides no monitor".to_string())?;
@@ -102,8 +116,15 @@ pub fn monitor(plugin_file: &Path) -> anyhow::Result<()> {
 }
 
 /// Entry point of `host worker`.
-pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
+pub fn run(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
     let mut channel = Channel(BufWriter::new(take_protocol_channel()?));
+    let sandbox = match confine(policy) {
+        Ok(s) => s,
+        Err(message) => {
+            channel.send(&Reply::LoadFailed { message });
+            return Ok(());
+        }
+    };
     let module = match load::open_module(plugin_file) {
         Ok(m) => m,
         Err(e) => {
@@ -113,7 +134,7 @@ pub fn run(plugin_file: &Path) -> anyhow::Result<()> {
             return Ok(());
         }
     };
-    channel.send(&Reply::Ready);
+    channel.send(&Reply::Ready { sandbox });
     let stdin = std::io::stdin();
     for line in stdin.lock().lines() {
         let line = line?;

@@ -136,6 +136,7 @@ fn fault_matrix_in_one_run_records_every_job_once_with_its_status() {
     host(&run_args(scenes.path(), clean_out.path(), &["resvg"]), None).ok();
     let clean = crate::support::rows(&only_run_dir(clean_out.path()));
     assert_eq!(clean.len(), healthy.len());
+    run.assert_nothing_left();
 }
 
 #[test]

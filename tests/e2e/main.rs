@@ -16,6 +16,7 @@ mod overhead;
 mod pathfinder;
 mod report;
 mod run;
+mod sandbox;
 mod stability;
 mod system;
 mod tessellation;

@@ -64,6 +64,49 @@ pub fn plugin_file(name: &str) -> PathBuf {
 /// The result of one `host` invocation.
 pub struct Run {
     pub output: Output,
+    /// The value of `VGPU_E2E_RUN` in its environment (inherited by every process it starts).
+    pub tag: String,
+}
+
+/// A tag no other run of this test binary has, for `VGPU_E2E_RUN`.
+pub fn new_tag() -> String {
+    static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
+    format!("{}-{n}", std::process::id())
+}
+
+/// Processes still alive whose environment holds `VGPU_E2E_RUN=<tag>`: what a run left behind
+/// (zombies excluded: they hold nothing but a pid, and their parent reaps them).
+pub fn leftovers(tag: &str) -> Vec<String> {
+    let needle = format!("VGPU_E2E_RUN={tag}");
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Ok(env) = std::fs::read(entry.path().join("environ")) else {
+            continue;
+        };
+        let tagged = env.split(|&b| b == 0).any(|v| v == needle.as_bytes());
+        let stat = std::fs::read_to_string(entry.path().join("stat")).unwrap_or_default();
+        let zombie = stat
+            .rsplit_once(')')
+            .is_some_and(|(_, r)| r.trim_start().starts_with('Z'));
+        if tagged && !zombie {
+            let cmd = std::fs::read(entry.path().join("cmdline")).unwrap_or_default();
+            found.push(format!(
+                "{}: {}",
+                entry.file_name().to_string_lossy(),
+                String::from_utf8_lossy(&cmd).replace('\0', " ")
+            ));
+        }
+    }
+    found
+}
+
+impl Run {
+    /// Asserts that nothing the run started is still alive.
+    pub fn assert_nothing_left(&self) {
+        let left = leftovers(&self.tag);
+        assert!(left.is_empty(), "processes outlived the run: {left:?}");
+    }
 }
 
 impl Run {
@@ -92,14 +135,23 @@ impl Run {
 /// Runs `host` with `args`, plugin search limited to the workspace plus `plugin_path`.
 pub fn host(args: &[&str], plugin_path: Option<&Path>) -> Run {
     ensure_plugins();
+    host_with(args, plugin_path, &[])
+}
+
+/// [`host`] with extra environment variables.
+pub fn host_with(args: &[&str], plugin_path: Option<&Path>, env: &[(&str, &str)]) -> Run {
+    ensure_plugins();
+    let tag = new_tag();
     let mut cmd = Command::new(host_bin());
-    cmd.args(args).current_dir(root());
+    cmd.args(args).current_dir(root()).env("VGPU_E2E_RUN", &tag);
+    cmd.envs(env.iter().copied());
     match plugin_path {
         Some(p) => cmd.env("VGPU_PLUGIN_PATH", p),
         None => cmd.env_remove("VGPU_PLUGIN_PATH"),
     };
     Run {
         output: cmd.output().expect("run host"),
+        tag,
     }
 }
 

@@ -1,0 +1,223 @@
+//! Third-party code in a box: hostile plugins get the right status, leave nothing running,
+//! and are refused what the sandbox withholds; resvg beside them stays `ok`.
+
+use std::path::Path;
+
+use crate::support::{c_plugin, host_with, only_run_dir, plugin_file, rows};
+
+const SQUARE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10" fill="teal"/></svg>"#;
+
+/// Hostile faults of the faulty fixture and the status (prefix) each must produce.
+const HOSTILE: &[(&str, &str)] = &[
+    ("fork_crash@render", "crashed: SIGSEGV"),
+    ("fork_leave@render", "ok"),
+    ("fork_escape@render", "ok"),
+    ("stop@render", "stopped (SIGSTOP)"),
+    ("fork_bomb@render", "too many processes: "),
+    (
+        "read_secret@init",
+        "error: sandbox denied reading /etc/shadow: cannot read /etc/shadow",
+    ),
+    (
+        "socket@init",
+        "error: sandbox denied the network: cannot connect to 127.0.0.1:9",
+    ),
+    ("write_outside@init", "error: sandbox denied writing "),
+    ("spin_thread@render", "left running: a thread kept"),
+    ("exit0@render", "exited 0"),
+    ("close_stdio@render", "ok"),
+    ("flood@render", "ok"),
+];
+
+fn scenes(names: &[&str]) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    for name in names {
+        std::fs::write(dir.path().join(format!("{name}.svg")), SQUARE).unwrap();
+    }
+    dir
+}
+
+fn run(
+    plugins: &[&str],
+    scenes: &Path,
+    out: &Path,
+    extra: &[&str],
+    env: &[(&str, &str)],
+) -> crate::support::Run {
+    let mut args = vec!["run", "--suite", "render"];
+    for p in plugins {
+        args.extend(["--plugin", p]);
+    }
+    args.extend(["--assets", scenes.to_str().unwrap()]);
+    args.extend([
+        "--timeout",
+        "20",
+        "--frames",
+        "3",
+        "--dry",
+        "2",
+        "--size",
+        "32",
+    ]);
+    args.extend(["--out", out.to_str().unwrap()]);
+    args.extend(extra);
+    host_with(&args, None, env)
+}
+
+fn status_of<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a str {
+    rows.iter()
+        .find(|r| r["plugin"] == plugin && r["scene"] == scene)
+        .unwrap_or_else(|| panic!("no row for {plugin} / {scene}"))["status"]
+        .as_str()
+        .unwrap()
+}
+
+fn escapes() -> Vec<std::path::PathBuf> {
+    let home = std::env::var("HOME").unwrap_or_else(|_| "/root".into());
+    std::fs::read_dir(home)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.path())
+                .filter(|p| {
+                    p.file_name()
+                        .is_some_and(|n| n.to_string_lossy().starts_with("vgpu-escape-"))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+#[test]
+fn hostile_plugins_get_their_status_and_leave_nothing_running() {
+    let faulty = plugin_file("vgpu_fixture_faulty");
+    let mut names: Vec<&str> = HOSTILE.iter().map(|h| h.0).collect();
+    names.push("ok");
+    let scenes = scenes(&names);
+    let out = tempfile::tempdir().unwrap();
+    let before = escapes();
+    let r = run(
+        &[faulty.to_str().unwrap(), "resvg"],
+        scenes.path(),
+        out.path(),
+        &[],
+        &[],
+    );
+    r.ok();
+    let rows = rows(&only_run_dir(out.path()));
+    assert_eq!(rows.len(), 2 * names.len(), "one row per job");
+    for (scene, expected) in HOSTILE {
+        let status = status_of(&rows, "faulty", &format!("{scene}.svg"));
+        assert!(
+            status.starts_with(expected),
+            "{scene}: expected `{expected}`, got `{status}`"
+        );
+    }
+    for name in &names {
+        let status = status_of(&rows, "resvg", &format!("{name}.svg"));
+        assert_eq!(status, "ok", "resvg on {name}");
+    }
+    // Rows say the sandbox they ran in, and what a plugin left running.
+    let leave = rows
+        .iter()
+        .find(|r| r["plugin"] == "faulty" && r["scene"] == "fork_leave@render.svg")
+        .unwrap();
+    assert!(
+        leave["device"]["left_processes"]
+            .as_str()
+            .is_some_and(|s| s.ends_with("(killed after the job)")),
+        "{leave}"
+    );
+    assert!(
+        leave["device"]["sandbox"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("landlock ABI")),
+        "{leave}"
+    );
+    let stderr = r.stderr();
+    assert!(
+        stderr.contains("sandbox: faulty was denied reading /etc/shadow"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("sandbox: faulty was denied the network"),
+        "{stderr}"
+    );
+    assert_eq!(escapes(), before, "a file was written outside the results");
+    r.assert_nothing_left();
+}
+
+#[test]
+fn the_c_table_reports_each_misbehaviour_as_what_it_was() {
+    let so = c_plugin(&[]);
+    let rects = scenes(&["rects"]);
+    for (fault, expected) in [
+        ("fork_segfault@render", "crashed: SIGSEGV"),
+        ("stop@render", "stopped (SIGSTOP)"),
+        ("exit0@render", "exited 0"),
+        ("close_stdio@render", "ok"),
+        ("flood@render", "ok"),
+        (
+            "shadow@init",
+            "error: sandbox denied reading /etc/shadow: cannot open /etc/shadow: Permission denied",
+        ),
+    ] {
+        let out = tempfile::tempdir().unwrap();
+        let r = run(
+            &[so.to_str().unwrap(), "resvg"],
+            rects.path(),
+            out.path(),
+            &[],
+            &[("VGPU_C_FAULT", fault)],
+        );
+        r.ok();
+        let rows = rows(&only_run_dir(out.path()));
+        let c = rows.iter().find(|r| r["plugin"] != "resvg").unwrap();
+        let status = c["status"].as_str().unwrap();
+        assert!(status.starts_with(expected), "{fault}: {status}");
+        assert_eq!(status_of(&rows, "resvg", "rects.svg"), "ok", "{fault}");
+        r.assert_nothing_left();
+    }
+}
+
+#[test]
+fn no_sandbox_says_so_and_lets_the_plugin_read_what_the_user_can() {
+    let faulty = plugin_file("vgpu_fixture_faulty");
+    let scenes = scenes(&["read_secret@init"]);
+    let out = tempfile::tempdir().unwrap();
+    let r = run(
+        &[faulty.to_str().unwrap()],
+        scenes.path(),
+        out.path(),
+        &["--no-sandbox"],
+        &[],
+    );
+    r.ok();
+    assert!(
+        r.stderr().contains("host: sandbox: off (--no-sandbox)"),
+        "{}",
+        r.stderr()
+    );
+    let dir = only_run_dir(out.path());
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert!(
+        info["options"]["sandbox"]
+            .as_str()
+            .is_some_and(|s| s.starts_with("off")),
+        "{info}"
+    );
+    let rows = rows(&dir);
+    assert_eq!(rows[0]["device"]["sandbox"], "off");
+    let status = rows[0]["status"].as_str().unwrap();
+    // Unconfined, the plugin gets what the user gets: root reads /etc/shadow, others are
+    // refused by the file's mode, which is not the sandbox's doing and is not called so.
+    let readable = std::fs::File::open("/etc/shadow").is_ok();
+    if readable {
+        assert_eq!(status, "ok");
+    } else {
+        assert!(
+            status.starts_with("error: cannot read /etc/shadow"),
+            "{status}"
+        );
+    }
+}
