@@ -221,3 +221,62 @@ fn no_sandbox_says_so_and_lets_the_plugin_read_what_the_user_can() {
         );
     }
 }
+
+#[test]
+fn ctrl_c_takes_down_what_a_plugin_forked_even_outside_its_group() {
+    let faulty = plugin_file("vgpu_fixture_faulty");
+    let scenes = scenes(&["fork_escape@render", "fork_leave@render"]);
+    let out = tempfile::tempdir().unwrap();
+    let tag = crate::support::new_tag();
+    let child = std::process::Command::new(crate::support::host_bin())
+        .current_dir(crate::support::root())
+        .env_remove("VGPU_PLUGIN_PATH")
+        .env("VGPU_E2E_RUN", &tag)
+        .args([
+            "run",
+            "--suite",
+            "render",
+            "--plugin",
+            faulty.to_str().unwrap(),
+        ])
+        .args(["--assets", scenes.path().to_str().unwrap()])
+        .args([
+            "--frames",
+            "100000",
+            "--job-budget",
+            "60",
+            "--timeout",
+            "60",
+        ])
+        .args(["--out", out.path().to_str().unwrap()])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the plugin has forked a few children, then interrupt.
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
+    let workers = || {
+        crate::support::leftovers(&tag)
+            .iter()
+            .filter(|l| l.contains(" worker ") && !l.contains("--probe"))
+            .count()
+    };
+    while workers() < 5 {
+        assert!(
+            std::time::Instant::now() < deadline,
+            "the plugin never forked"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    // SAFETY: SIGINT to our own child.
+    unsafe { libc_kill(child.id() as i32, 2) };
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130));
+    let left = crate::support::leftovers(&tag);
+    assert!(left.is_empty(), "processes outlived the run: {left:?}");
+}
+
+unsafe extern "C" {
+    #[link_name = "kill"]
+    fn libc_kill(pid: i32, sig: i32) -> i32;
+}

@@ -6,7 +6,8 @@
 # Builds the workspace unless target/release already has the host and the GPU plugins, then
 # runs resvg, wgpu-tess, vello and pathfinder on CORPUS (50 wet frames, `--monitor gpu=10hz`),
 # writes everything under $OUT (default results/gpu-check), records the adapters, prints the
-# Ghostscript Tiger's cold/dry/wet split per renderer, and, when Nsight Systems (`nsys`) is
+# Ghostscript Tiger's cold/dry/wet split per renderer, the Tiger on the GPU renderers with
+# and without the workers' sandbox, and, when Nsight Systems (`nsys`) is
 # installed, profiles one vello and one wgpu-tess job and prints the NVTX ranges it saw.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -48,6 +49,21 @@ awk -F'┆' '/Ghostscript_Tiger/ {
   printf "%-11s status %-4s cold %9s  dry %9s  wet %9s  dry/wet %s\n", $1, $3, $5, $6, w[1],
     (wet > 0 ? sprintf("%.1f", dry / wet) : "-")
 }' "$out/run.log" | tee "$out/tiger.txt"
+
+echo "== sandbox on a real GPU: the Tiger boxed and unconfined (status, wet ms)"
+tiger_file="$corpus"
+[ -d "$corpus" ] && tiger_file=$(find "$corpus" -name 'Ghostscript_Tiger.svg' | head -1)
+if [ -n "$tiger_file" ]; then
+  for mode in "" "--no-sandbox"; do
+    "$host" $mode run --plugin wgpu-tess --plugin vello --plugin pathfinder --suite render \
+      --assets "$tiger_file" --frames 30 --no-images --out "$out/sandbox-runs" 2>&1 |
+      awk -F'┆' -v mode="${mode:-sandboxed}" '/Tiger/ {
+        gsub(/[│ ]/, "", $1); gsub(/ /, "", $3); split($7, w, " ");
+        printf "%-12s %-11s %-6s wet %s\n", mode, $1, $3, w[1] }' | tee -a "$out/sandbox.txt"
+  done
+  grep -ho '"sandbox":"[^"]*"' "$out"/sandbox-runs/*/measurements.jsonl | sort | uniq -c |
+    tee -a "$out/sandbox.txt"
+fi
 
 if command -v nsys >/dev/null 2>&1; then
   echo "== NVTX ranges seen by Nsight Systems"
