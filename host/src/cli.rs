@@ -1311,9 +1311,9 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         println!("{b}");
     }
     println!(
-        "stable: renders within {}% mean error and {}% of pixels of the reference; tessellations conserve each fill's exact area within perimeter x (tolerance + 4 ulps); metamorphic: within {}% and {}% of the untransformed rendering",
-        st::STABLE_MAE * 100.0,
+        "stable: at most {}% of pixels visibly off the reference (a channel off by more than {} of 255, at full and half resolution, unmatched one pixel away); tessellations conserve each fill's exact area within perimeter x (tolerance + 4 ulps); metamorphic: within {}% and {}% of the untransformed rendering",
         st::STABLE_PIXELS * 100.0,
+        crate::analyze::image::LARGE_DIFF,
         st::META_MAE * 100.0,
         st::META_PIXELS * 100.0
     );

@@ -285,6 +285,7 @@ mod tests {
             differing,
             differing_share: differing as f64 / pixels as f64,
             threshold: 1,
+            large: 0,
         }
     }
 

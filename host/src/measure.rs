@@ -12,20 +12,40 @@ use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage, TessSam
 
 /// The largest outline error over every fill mesh of a scene (path units); truth is sampled
 /// with chords 1/100 of the tessellation's smallest feature of interest (at most 1e-5).
-fn fill_error(scene: &vgpu_plugin_api::Scene, meshes: &[vgpu_plugin_api::Mesh]) -> Option<f64> {
+/// Time one job's host-side geometry analyses (outline distance, exact areas) may take; past
+/// it the row says `analysis skipped: over budget (N edges)`.
+pub const ANALYSIS_BUDGET: std::time::Duration = std::time::Duration::from_secs(5);
+
+/// Chord of the true outline's sampling for a tessellation at `tolerance`: a hundredth of it,
+/// so the sampling's own error stays under 1% of what is measured.
+fn chord_for(tolerance: f64) -> f64 {
+    (tolerance * 0.01).clamp(1e-9, 1e-3)
+}
+
+fn fill_error(
+    scene: &vgpu_plugin_api::Scene,
+    meshes: &[vgpu_plugin_api::Mesh],
+    tolerance: f64,
+    deadline: std::time::Instant,
+) -> Result<Option<f64>, geometry::OverBudget> {
     let mut worst: Option<f64> = None;
     for m in meshes {
+        if std::time::Instant::now() > deadline {
+            return Err(geometry::OverBudget {
+                edges: m.indices.len(),
+            });
+        }
         let Some(vgpu_plugin_api::Command::Fill(f)) = scene.commands.get(m.command as usize) else {
             continue;
         };
         let Some(path) = scene.paths.get(f.path as usize) else {
             continue;
         };
-        if let Some(e) = geometry::fill_error(path, m, 1e-5) {
+        if let Some(e) = geometry::fill_error(path, m, chord_for(tolerance)) {
             worst = Some(worst.map_or(e, |w: f64| w.max(e)));
         }
     }
-    worst
+    Ok(worst)
 }
 
 /// How a job ended. Displayed as the `status` column.
@@ -225,10 +245,14 @@ pub struct Row {
     /// What the monitors saw (when any ran).
     #[serde(default)]
     pub monitor: Option<crate::monitor::MonitorSummary>,
+    /// Set when a host-side analysis of the row ran past its budget and was skipped.
+    #[serde(default)]
+    pub analysis: Option<String>,
 }
 
 /// Area conservation of a tessellation: for each fill, the summed triangle area against the
-/// path's exact area under its fill rule (f64, on the outline sampled with 1e-6 chords).
+/// path's exact area under its fill rule (f64, on the outline sampled with chords of a
+/// hundredth of the tolerance).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct AreaCheck {
     /// Fills checked.
@@ -248,7 +272,8 @@ pub fn area_check(
     scene: &vgpu_plugin_api::Scene,
     meshes: &[vgpu_plugin_api::Mesh],
     tolerance: f64,
-) -> AreaCheck {
+    deadline: std::time::Instant,
+) -> Result<AreaCheck, geometry::OverBudget> {
     let mut c = AreaCheck {
         fills: 0,
         violations: 0,
@@ -264,13 +289,13 @@ pub fn area_check(
         let Some(path) = scene.paths.get(f.path as usize) else {
             continue;
         };
-        let polys = geometry::sample_outline(path, 1e-6);
+        let polys = geometry::sample_outline(path, chord_for(tolerance));
         let rule = if f.rule == vgpu_plugin_api::FillRule::EVEN_ODD {
             geometry::Rule::EvenOdd
         } else {
             geometry::Rule::NonZero
         };
-        let exact = geometry::fill_area(&polys, rule);
+        let exact = geometry::fill_area_within(&polys, rule, Some(deadline))?;
         let got = geometry::mesh_area(m);
         let big = path
             .points
@@ -296,7 +321,7 @@ pub fn area_check(
             c.worst_bound = bound;
         }
     }
-    c
+    Ok(c)
 }
 
 fn series(v: &[u64]) -> Option<Estimate> {
@@ -335,6 +360,7 @@ impl Row {
             accuracy: None,
             area: None,
             monitor: None,
+            analysis: None,
         }
     }
 
@@ -357,14 +383,27 @@ impl Row {
             .map(|c| (c.name.into(), c.value))
             .collect();
         if let (Some(scene), Some(meshes)) = (scene, &s.meshes) {
-            row.error = fill_error(scene, meshes);
             let tolerance = row
                 .label
                 .knobs
                 .get("tolerance")
                 .and_then(|t| t.parse().ok())
                 .unwrap_or(0.1);
-            row.area = Some(area_check(scene, meshes, tolerance));
+            let deadline = std::time::Instant::now() + ANALYSIS_BUDGET;
+            let analysed = fill_error(scene, meshes, tolerance, deadline).and_then(|e| {
+                row.error = e;
+                area_check(scene, meshes, tolerance, deadline)
+            });
+            match analysed {
+                Ok(a) => row.area = Some(a),
+                Err(over) => {
+                    row.analysis = Some(format!(
+                        "analysis skipped: over budget ({} edges, {} s)",
+                        over.edges,
+                        ANALYSIS_BUDGET.as_secs()
+                    ))
+                }
+            }
         }
         row
     }

@@ -1426,6 +1426,7 @@ mod tests {
                 differing: 1,
                 differing_share: 1.0 / 64.0,
                 threshold: 1,
+                large: 0,
             });
         }
         r

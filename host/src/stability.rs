@@ -4,10 +4,14 @@
 use crate::analyze::image::ImageDiff;
 use crate::measure::Row;
 
-/// A render is `stable` when its mean error against the reference is at most this share ...
-pub const STABLE_MAE: f64 = 0.02;
-/// ... and at most this share of its pixels differ by more than 1.
-pub const STABLE_PIXELS: f64 = 0.10;
+/// A render is `stable` when at most this share of its pixels differ visibly from the
+/// reference ([`ImageDiff::large`](crate::analyze::image::ImageDiff::large): a channel off by
+/// more than a quarter of full scale, still so at half resolution, and not matched by a pixel
+/// one step away). Anti-aliasing differences at edges and hairlines, which every renderer has
+/// against a supersampled reference, stay under it; a missing, extra or wrongly filled shape
+/// does not. The mean error and the share of pixels off by more than 1 are reported beside
+/// the verdict but do not decide it: on a scene of thin lines they measure anti-aliasing.
+pub const STABLE_PIXELS: f64 = 0.01;
 /// A metamorphic variant passes when its mean error against the untransformed rendering is at
 /// most this share ...
 pub const META_MAE: f64 = 0.01;
@@ -63,12 +67,11 @@ pub fn render_verdict(row: &Row) -> String {
         return format!("failed ({})", row.status);
     }
     match &row.accuracy {
-        Some(a) if a.mae_fraction() <= STABLE_MAE && a.differing_share <= STABLE_PIXELS => {
-            "stable".into()
-        }
+        Some(a) if a.large_share() <= STABLE_PIXELS => "stable".into(),
         Some(a) => format!(
-            "inaccurate (mean error {:.2}%, {:.1}% of pixels off)",
+            "inaccurate (mean error {:.2}%, {:.1}% of pixels visibly off, {:.1}% off by more than 1)",
             a.mae_fraction() * 100.0,
+            a.large_share() * 100.0,
             a.differing_share * 100.0
         ),
         None => "stable (no reference)".into(),
@@ -82,6 +85,9 @@ pub fn tess_verdict(row: &Row) -> String {
     }
     if !row.is_ok() {
         return format!("failed ({})", row.status);
+    }
+    if let Some(skipped) = &row.analysis {
+        return skipped.clone();
     }
     match &row.area {
         Some(a) if a.violations == 0 => "stable".into(),

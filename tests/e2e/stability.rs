@@ -64,3 +64,37 @@ fn stability_survives_every_case_and_reports_where_renderers_break() {
         "{stdout}"
     );
 }
+
+/// A logo with curves scaled by 260 in its coordinates (lyon's own kind of test) once took the
+/// area check minutes; now its areas are exact and the case is one ordinary row.
+#[test]
+fn a_logo_scaled_by_260_gets_exact_areas() {
+    let out = tempfile::tempdir().unwrap();
+    let logo = root().join("assets/hard/logo-scaled-x260.svg");
+    host(
+        &[
+            "stability",
+            "--plugin",
+            "lyon",
+            "--assets",
+            logo.to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    )
+    .ok();
+    let dir = only_run_dir(out.path());
+    let rows = crate::support::rows(&dir);
+    let row = rows
+        .iter()
+        .find(|r| r["scene"] == "logo-scaled-x260.svg" && r["area"].is_object())
+        .expect("an area-checked row for the logo");
+    assert!(row["analysis"].is_null(), "{row}");
+    let area = &row["area"];
+    assert_eq!(area["fills"], 2);
+    assert_eq!(area["violations"], 0, "{area}");
+    // The gear with its hole dominates: tens of millions of square units.
+    let exact = area["worst_exact"].as_f64().unwrap();
+    assert!(exact > 1e6, "{area}");
+}

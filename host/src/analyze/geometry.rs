@@ -320,11 +320,31 @@ pub enum Rule {
 }
 
 /// The area a set of polygons covers under a fill rule, in f64. Each polygon is closed
-/// implicitly. Exact for polygons: the plane is cut into horizontal slabs at every vertex and
-/// every edge crossing, where each slab's covered length is linear in y (up to 3,000 edges;
-/// beyond that, crossings are not added as cuts and the result is exact only for
-/// non-crossing outlines).
+/// implicitly. Exact for polygons (see [`fill_area_within`]).
 pub fn fill_area(polygons: &[Vec<P>], rule: Rule) -> f64 {
+    match fill_area_within(polygons, rule, None) {
+        Ok(a) => a,
+        Err(_) => unreachable!("no deadline"),
+    }
+}
+
+/// An analysis that ran past its budget.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct OverBudget {
+    /// The edges it was working on.
+    pub edges: usize,
+}
+
+/// [`fill_area`] with a deadline. A sweep from top to bottom over an active-edge list: the
+/// plane is cut into horizontal slabs at every vertex and at every crossing of two edges
+/// adjacent in the list (two edges that cross inside a slab are adjacent just before the
+/// first crossing), so inside each slab the order is fixed and the covered length is linear
+/// in y. O((n + k) a log a) for n edges, k crossings and a edges active at once.
+pub fn fill_area_within(
+    polygons: &[Vec<P>],
+    rule: Rule,
+    deadline: Option<std::time::Instant>,
+) -> Result<f64, OverBudget> {
     let mut edges: Vec<(P, P, i32)> = Vec::new();
     for poly in polygons {
         let n = poly.len();
@@ -338,50 +358,86 @@ pub fn fill_area(polygons: &[Vec<P>], rule: Rule) -> f64 {
         }
     }
     if edges.is_empty() {
-        return 0.0;
+        return Ok(0.0);
     }
-    let mut ys: Vec<f64> = edges.iter().flat_map(|(a, b, _)| [a[1], b[1]]).collect();
-    if edges.len() <= 3000 {
-        for i in 0..edges.len() {
-            for j in i + 1..edges.len() {
-                if let Some(y) = crossing_y(&edges[i], &edges[j]) {
-                    ys.push(y);
-                }
-            }
-        }
-    }
-    ys.sort_by(f64::total_cmp);
-    ys.dedup();
+    let over = OverBudget { edges: edges.len() };
+    edges.sort_by(|a, b| a.0[1].total_cmp(&b.0[1]));
+    let mut stops: Vec<f64> = edges.iter().flat_map(|(a, b, _)| [a[1], b[1]]).collect();
+    stops.sort_by(f64::total_cmp);
+    stops.dedup();
     let x_at =
         |e: &(P, P, i32), y: f64| e.0[0] + (e.1[0] - e.0[0]) * (y - e.0[1]) / (e.1[1] - e.0[1]);
     let mut area = 0.0;
-    let mut xs: Vec<(f64, i32)> = Vec::new();
-    for w in ys.windows(2) {
-        let (ya, yb) = (w[0], w[1]);
-        let mid = 0.5 * (ya + yb);
-        xs.clear();
-        xs.extend(
-            edges
-                .iter()
-                .filter(|e| e.0[1] <= mid && mid < e.1[1])
-                .map(|e| (x_at(e, mid), e.2)),
-        );
-        xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut active: Vec<usize> = Vec::new();
+    let mut next_edge = 0;
+    let mut stop = 0;
+    let mut y = stops[0];
+    let mut steps = 0u64;
+    loop {
+        while stop < stops.len() && stops[stop] <= y {
+            stop += 1;
+        }
+        let Some(&next_stop) = stops.get(stop) else {
+            break;
+        };
+        steps += 1;
+        if steps.is_multiple_of(256) && deadline.is_some_and(|d| std::time::Instant::now() > d) {
+            return Err(over);
+        }
+        // Edges spanning [y, next_stop).
+        while next_edge < edges.len() && edges[next_edge].0[1] <= y {
+            active.push(next_edge);
+            next_edge += 1;
+        }
+        active.retain(|&i| edges[i].1[1] > y);
+        // Find the slab [y, end): no two active edges cross strictly inside it. In the order at
+        // the slab's middle, that holds when x is also in order (within a hair) at both ends
+        // (two segments cross at most once); otherwise an adjacent pair out of order at an end
+        // crosses inside, and the slab is cut there and tried again.
+        let scale = active
+            .iter()
+            .map(|&i| edges[i].0[0].abs().max(edges[i].1[0].abs()))
+            .fold(y.abs().max(1.0), f64::max);
+        let hair = 1e-12 * scale;
+        let mut end = next_stop;
+        loop {
+            let mid = 0.5 * (y + end);
+            active.sort_by(|&i, &j| x_at(&edges[i], mid).total_cmp(&x_at(&edges[j], mid)));
+            let mut cut = end;
+            for w in active.windows(2) {
+                let (e, f) = (&edges[w[0]], &edges[w[1]]);
+                let out_of_order =
+                    x_at(e, y) > x_at(f, y) + hair || x_at(e, end) > x_at(f, end) + hair;
+                if out_of_order {
+                    if let Some(c) = crossing_y(e, f) {
+                        if c > y + hair && c < cut - hair {
+                            cut = c;
+                        }
+                    }
+                }
+            }
+            if cut >= end {
+                break;
+            }
+            end = cut;
+        }
+        let mid = 0.5 * (y + end);
         let mut winding = 0;
         let mut len = 0.0;
-        for k in 0..xs.len() {
-            winding += xs[k].1;
+        for k in 0..active.len() {
+            winding += edges[active[k]].2;
             let inside = match rule {
                 Rule::NonZero => winding != 0,
                 Rule::EvenOdd => winding % 2 != 0,
             };
-            if inside && k + 1 < xs.len() {
-                len += xs[k + 1].0 - xs[k].0;
+            if inside && k + 1 < active.len() {
+                len += x_at(&edges[active[k + 1]], mid) - x_at(&edges[active[k]], mid);
             }
         }
-        area += len * (yb - ya);
+        area += len * (end - y);
+        y = end;
     }
-    area
+    Ok(area)
 }
 
 /// The y where two edges cross strictly inside both, if they do.
@@ -442,5 +498,98 @@ mod area_tests {
             fill_area(&[star], Rule::EvenOdd),
         );
         assert!(nz > eo && eo > 0.0, "{nz} {eo}");
+        // The pentagram's pieces: five points around a pentagon (R = 1, r = R cos72/cos36).
+        let pentagon = |r: f64| 2.5 * r * r * (72f64.to_radians()).sin();
+        let inner = 72f64.to_radians().cos() / 36f64.to_radians().cos();
+        assert!((nz - (eo + pentagon(inner))).abs() < 1e-12, "{nz} {eo}");
+    }
+
+    /// The old slab method, every edge in every slab at every pairwise crossing: the
+    /// reference for the sweep on small inputs.
+    fn brute(polygons: &[Vec<P>], rule: Rule) -> f64 {
+        let mut edges = Vec::new();
+        for poly in polygons {
+            for i in 0..poly.len() {
+                let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+                if a[1] != b[1] {
+                    let (lo, hi) = if a[1] < b[1] { (a, b) } else { (b, a) };
+                    edges.push((lo, hi, if b[1] > a[1] { 1 } else { -1 }));
+                }
+            }
+        }
+        let mut ys: Vec<f64> = edges.iter().flat_map(|(a, b, _)| [a[1], b[1]]).collect();
+        for i in 0..edges.len() {
+            for j in i + 1..edges.len() {
+                ys.extend(crossing_y(&edges[i], &edges[j]));
+            }
+        }
+        ys.sort_by(f64::total_cmp);
+        ys.dedup();
+        let mut area = 0.0;
+        for w in ys.windows(2) {
+            let mid = 0.5 * (w[0] + w[1]);
+            let mut xs: Vec<(f64, i32)> = edges
+                .iter()
+                .filter(|e| e.0[1] <= mid && mid < e.1[1])
+                .map(|e| {
+                    (
+                        e.0[0] + (e.1[0] - e.0[0]) * (mid - e.0[1]) / (e.1[1] - e.0[1]),
+                        e.2,
+                    )
+                })
+                .collect();
+            xs.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut winding = 0;
+            for k in 0..xs.len() {
+                winding += xs[k].1;
+                let inside = match rule {
+                    Rule::NonZero => winding != 0,
+                    Rule::EvenOdd => winding % 2 != 0,
+                };
+                if inside && k + 1 < xs.len() {
+                    area += (xs[k + 1].0 - xs[k].0) * (w[1] - w[0]);
+                }
+            }
+        }
+        area
+    }
+
+    #[test]
+    fn the_sweep_matches_the_brute_force_on_tangled_outlines() {
+        // Deterministic pseudo-random self-crossing polygons.
+        let mut seed = 12345u64;
+        let mut rnd = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [3, 5, 8, 13, 40] {
+            let polys: Vec<Vec<P>> = (0..3)
+                .map(|_| (0..n).map(|_| [rnd() * 100.0, rnd() * 100.0]).collect())
+                .collect();
+            for rule in [Rule::NonZero, Rule::EvenOdd] {
+                let (a, b) = (fill_area(&polys, rule), brute(&polys, rule));
+                assert!(
+                    (a - b).abs() <= 1e-9 * b.max(1.0),
+                    "n {n} {rule:?}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_deadline_stops_the_sweep() {
+        let star: Vec<P> = (0..20_000)
+            .map(|k| {
+                let a = k as f64 * 0.5 * std::f64::consts::PI * 1.0001;
+                [a.cos() * 100.0, a.sin() * 100.0]
+            })
+            .collect();
+        let past = std::time::Instant::now();
+        assert_eq!(
+            fill_area_within(&[star], Rule::NonZero, Some(past)),
+            Err(OverBudget { edges: 20_000 })
+        );
     }
 }

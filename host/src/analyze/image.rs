@@ -43,7 +43,18 @@ pub struct ImageDiff {
     pub differing_share: f64,
     /// The threshold used for `differing` (resvg's own rule is 1).
     pub threshold: u8,
+    /// Pixels visibly wrong: some channel differs by more than [`LARGE_DIFF`], and no pixel
+    /// of the other image within one pixel of it matches it within that (so an anti-aliased
+    /// edge that lies a fraction of a pixel elsewhere does not count; a missing, extra or
+    /// wrongly coloured shape does).
+    #[serde(default)]
+    pub large: usize,
 }
+
+/// The channel difference above which a pixel is visibly different: a quarter of full scale.
+/// Anti-aliasing stays under it: tiny-skia's four sub-scanlines put an edge pixel's coverage
+/// up to 1/8 (32 of 255) from exact, and the supersampled reference has its own 1/32.
+pub const LARGE_DIFF: u8 = 64;
 
 /// Reads a number, or `null` (how serde_json writes a non-finite one) as +infinity.
 fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
@@ -51,6 +62,15 @@ fn null_as_infinity<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Er
 }
 
 impl ImageDiff {
+    /// `large / pixels` (0 when nothing is compared).
+    pub fn large_share(&self) -> f64 {
+        if self.pixels == 0 {
+            0.0
+        } else {
+            self.large as f64 / self.pixels as f64
+        }
+    }
+
     /// Mean absolute error as a share of full scale.
     pub fn mae_fraction(&self) -> f64 {
         self.mae / 255.0
@@ -96,6 +116,7 @@ pub fn compare(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<ImageDiff,
             differing += 1;
         }
     }
+    let large = visibly_off(reference, out);
     let n = (pixels * 4).max(1) as f64;
     let mse = sq as f64 / n;
     Ok(ImageDiff {
@@ -114,7 +135,63 @@ pub fn compare(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<ImageDiff,
             differing as f64 / pixels as f64
         },
         threshold,
+        large,
     })
+}
+
+/// Pixels visibly wrong (see [`ImageDiff::large`]), counted at full resolution on pixels that
+/// are also wrong at half resolution: an edge or a hairline drawn a fraction of a pixel
+/// thinner or elsewhere averages out at half resolution; a missing or extra shape does not.
+fn visibly_off(reference: &Rgba, out: &Rgba) -> usize {
+    let (w, h) = (reference.width as usize, reference.height as usize);
+    let half = |img: &Rgba| -> Vec<[u16; 4]> {
+        let (hw, hh) = (w.div_ceil(2), h.div_ceil(2));
+        let mut v = vec![[0u16; 4]; hw * hh];
+        let mut n = vec![0u16; hw * hh];
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) * 4;
+                let j = (y / 2) * hw + x / 2;
+                for (c, sum) in v[j].iter_mut().enumerate() {
+                    *sum += img.data[i + c] as u16;
+                }
+                n[j] += 1;
+            }
+        }
+        for (p, k) in v.iter_mut().zip(n) {
+            for c in p.iter_mut() {
+                *c /= k.max(1);
+            }
+        }
+        v
+    };
+    let (ha, hb) = (half(reference), half(out));
+    let hw = w.div_ceil(2);
+    let far = |a: [u16; 4], b: [u16; 4]| (0..4).any(|c| a[c].abs_diff(b[c]) > LARGE_DIFF as u16);
+    let px = |img: &Rgba, x: usize, y: usize| -> [u16; 4] {
+        let i = (y * w + x) * 4;
+        [0, 1, 2, 3].map(|c| img.data[i + c] as u16)
+    };
+    // Whether `p` is matched by a pixel of `img` within one pixel of (x, y).
+    let matched = |img: &Rgba, p: [u16; 4], x: usize, y: usize| -> bool {
+        (y.saturating_sub(1)..=(y + 1).min(h - 1))
+            .any(|yy| (x.saturating_sub(1)..=(x + 1).min(w - 1)).any(|xx| !far(px(img, xx, yy), p)))
+    };
+    let mut large = 0;
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (px(reference, x, y), px(out, x, y));
+            let j = (y / 2) * hw + x / 2;
+            if (a[3] != 0 || b[3] != 0)
+                && far(a, b)
+                && far(ha[j], hb[j])
+                && (!matched(reference, b, x, y) || !matched(out, a, x, y))
+            {
+                large += 1;
+            }
+        }
+    }
+    large
 }
 
 /// Reference, diff mask (red where a pixel differs by more than `threshold`, grey where it
