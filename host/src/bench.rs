@@ -94,6 +94,7 @@ fn worker_round(
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        tess_target_ci: 0.0,
         monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),
@@ -176,6 +177,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         wet: args.frames.max(1),
         readback: 1,
         budget_ms: 0,
+        target_ci: 0.0,
     };
     println!(
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
@@ -408,6 +410,7 @@ fn lyon_worker_round(
         tess_samples: samples,
         tess_warmup: 1,
         tess_budget_ms: u64::MAX / 4,
+        tess_target_ci: 0.0,
         monitors: vec![],
         memory_limit: None,
         interrupt: Default::default(),

@@ -48,6 +48,10 @@ pub struct PluginArgs {
     /// `run.json` say so).
     #[arg(long, global = true)]
     pub no_sandbox: bool,
+    /// Keep address-space layout randomization in measuring workers (off by default: it
+    /// makes timings differ from one worker process to the next).
+    #[arg(long, global = true)]
+    pub randomize_layout: bool,
 }
 
 /// The subcommands.
@@ -121,6 +125,10 @@ pub struct CompareArgs {
     /// Show every compared timing, not only the changed ones.
     #[arg(long)]
     pub all: bool,
+    /// Judge rows measured under interference too (by default a `noisy` row is never
+    /// called slower or faster).
+    #[arg(long)]
+    pub judge_noisy: bool,
     /// Also write every compared timing to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
@@ -148,6 +156,7 @@ fn compare_runs(args: &CompareArgs) -> Result<()> {
         time: args.threshold,
         accuracy_pct: args.accuracy_threshold,
         resamples: crate::analyze::BOOTSTRAP_RESAMPLES,
+        judge_noisy: args.judge_noisy,
     };
     let c = crate::compare::compare(&old_rows, &new_rows, th);
     print!("{}", crate::compare::render(&c, th, args.all));
@@ -201,19 +210,26 @@ pub struct RunArgs {
     /// Which scenes.
     #[command(flatten)]
     pub scenes: SceneArgs,
-    /// Wet frames measured per scene (frames after prepare).
-    #[arg(long, default_value_t = 50)]
-    pub frames: usize,
-    /// Dry samples per scene (a fresh prepare plus the first frame).
-    #[arg(long, default_value_t = 10)]
-    pub dry: usize,
+    /// Wet frames measured per scene (frames after prepare): exactly N. Default: adaptive,
+    /// until the median's 95% interval is within `--precision` (at most 200 samples).
+    #[arg(long, value_name = "N")]
+    pub frames: Option<usize>,
+    /// Dry samples per scene (a fresh prepare plus the first frame): exactly N. Default:
+    /// adaptive like the wet frames (at most 30).
+    #[arg(long, value_name = "N")]
+    pub dry: Option<usize>,
+    /// Adaptive sampling's target: the width of each series' median 95% interval relative to
+    /// the median.
+    #[arg(long, default_value_t = 0.02, value_name = "SHARE")]
+    pub precision: f64,
     /// Frames rendered and discarded before the wet samples.
     #[arg(long, default_value_t = 5)]
     pub warmup: usize,
     /// Seconds a render job may spend sampling after its cold frame before it stops early
-    /// (keeping at least 3 dry and 5 wet samples); 0: take every sample asked for.
-    #[arg(long, default_value_t = 10.0, value_name = "S")]
-    pub job_budget: f64,
+    /// (keeping at least 3 dry and 5 wet samples; the row says `capped (time)`); 0: no limit.
+    /// Default: 1.5 s with adaptive sampling, none with `--frames`.
+    #[arg(long, value_name = "S")]
+    pub job_budget: Option<f64>,
     /// Longest side of the output in pixels.
     #[arg(long, default_value_t = 512)]
     pub size: u32,
@@ -233,14 +249,20 @@ pub struct RunArgs {
     /// Largest primitive count of the scaling suite.
     #[arg(long, default_value_t = 100_000)]
     pub scaling_max: usize,
-    /// Timed calls per tessellation job.
-    #[arg(long, default_value_t = 10)]
-    pub tess_samples: usize,
+    /// Generator layout of the scaling suite: `random` (same-size primitives at random
+    /// places), `thesis` (the thesis' shrinking grid: triangles, quadratics, cubics) or
+    /// `both`.
+    #[arg(long, value_enum, default_value_t = ScalingLayout::Both)]
+    pub scaling_layout: ScalingLayout,
+    /// Timed calls per tessellation job: exactly N (within `--tess-budget-ms`). Default:
+    /// adaptive, until the median's 95% interval is within `--precision` (at most 40).
+    #[arg(long, value_name = "N")]
+    pub tess_samples: Option<usize>,
     /// Discarded tessellation calls before the timed ones.
     #[arg(long, default_value_t = 2)]
     pub tess_warmup: usize,
-    /// Milliseconds after which a tessellation job stops sampling (it takes at least 3).
-    #[arg(long, default_value_t = 300)]
+    /// Milliseconds after which a tessellation job stops sampling (it takes at least 5).
+    #[arg(long, default_value_t = 600)]
     pub tess_budget_ms: u64,
     /// Do not write each job's last frame to images/.
     #[arg(long)]
@@ -268,12 +290,28 @@ pub struct RunArgs {
 }
 
 impl RunArgs {
+    /// The samples of a render job: exactly `--frames`/`--dry` when given, else adaptive.
+    fn sample_counts(&self) -> SampleCounts {
+        let fixed = self.frames.is_some() || self.dry.is_some();
+        SampleCounts {
+            dry: self.dry.unwrap_or(30),
+            warmup: self.warmup,
+            wet: self.frames.unwrap_or(200).max(1),
+            readback: 5,
+            budget_ms: match (self.job_budget, fixed) {
+                (Some(_), _) => self.job_budget_ms(),
+                (None, true) => 0,
+                (None, false) => 1500,
+            },
+            target_ci: if fixed { 0.0 } else { self.precision.max(0.0) },
+        }
+    }
+
     /// `--job-budget` in milliseconds (0: none; negative or NaN read as none).
     fn job_budget_ms(&self) -> u64 {
-        if self.job_budget.is_finite() && self.job_budget > 0.0 {
-            (self.job_budget * 1000.0).round() as u64
-        } else {
-            0
+        match self.job_budget {
+            Some(s) if s.is_finite() && s > 0.0 => (s * 1000.0).round() as u64,
+            _ => 0,
         }
     }
 }
@@ -440,6 +478,9 @@ pub struct ConformanceArgs {
     /// Skip the in-process resvg baseline (run when the resvg plugin is judged).
     #[arg(long)]
     pub no_direct: bool,
+    /// Jobs at once, one worker each (nothing here is timed). Default: the core count.
+    #[arg(long, default_value_t = default_jobs())]
+    pub jobs: std::num::NonZeroUsize,
 }
 
 /// `host effects`.
@@ -486,6 +527,14 @@ pub struct StabilityArgs {
     /// Folder the results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// Jobs at once, one worker each (verdicts and images, nothing timed). Default: the
+    /// core count.
+    #[arg(long, default_value_t = default_jobs())]
+    pub jobs: std::num::NonZeroUsize,
+}
+
+fn default_jobs() -> std::num::NonZeroUsize {
+    std::thread::available_parallelism().unwrap_or(std::num::NonZeroUsize::MIN)
 }
 
 /// `host generate`.
@@ -500,6 +549,9 @@ pub struct GenerateArgs {
     /// Seed of positions, rotations and colours.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// Layout: `random` (default) or `thesis` (the thesis' svg-generator grid).
+    #[arg(long, value_enum, default_value_t = generate::Layout::Random)]
+    pub layout: generate::Layout,
     /// Canvas side in pixels.
     #[arg(long, default_value_t = 512.0)]
     pub size: f64,
@@ -509,6 +561,18 @@ pub struct GenerateArgs {
     /// Output file (one count) or folder (`<kind>-<count>.svg` per count).
     #[arg(short, long)]
     pub out: PathBuf,
+}
+
+/// Which generator layouts the scaling suite uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScalingLayout {
+    /// Random placement, every primitive the same size.
+    Random,
+    /// The thesis' shrinking grid.
+    Thesis,
+    /// Both, side by side.
+    Both,
 }
 
 /// `host worker`.
@@ -618,6 +682,7 @@ pub fn execute(cli: Cli) -> Result<()> {
     if cli.plugins.no_sandbox {
         crate::sandbox::disable();
     }
+    crate::runner::set_randomize_layout(cli.plugins.randomize_layout);
     if !matches!(cli.command, Commands::Worker(_)) {
         crate::process::adopt_orphans();
     }
@@ -669,13 +734,76 @@ fn run_tool_jobs(
     jobs: &[plan::Job],
     options: RunOptions,
 ) -> Result<Vec<crate::measure::Row>> {
+    run_tool_jobs_on(plugins, scenes, jobs, options, 1)
+}
+
+/// Forwards finished rows to the thread that reports them.
+struct RowSender(std::sync::mpsc::Sender<crate::measure::Row>);
+
+impl crate::event::Reporter for RowSender {
+    fn event(&mut self, event: &crate::event::Event<'_>) {
+        if let crate::event::Event::JobFinished { row } = event {
+            let _ = self.0.send((*row).clone());
+        }
+    }
+}
+
+/// Runs untimed jobs on `parallel` runners at once (one worker per plugin each), jobs dealt
+/// round-robin; rows are reported as they finish and returned in job order. With 1, one
+/// runner in this thread, as timed suites need.
+fn run_tool_jobs_on(
+    plugins: &[LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+    jobs: &[plan::Job],
+    options: RunOptions,
+    parallel: usize,
+) -> Result<Vec<crate::measure::Row>> {
     let run_dir = options.run_dir.clone();
     let mut files_out = FileReporter::create(&run_dir)?;
     let mut terminal = TerminalReporter::quiet_summary();
-    let (rows, _) = {
+    use crate::event::Reporter as _;
+    let parallel = parallel.clamp(1, jobs.len().max(1));
+    let (rows, _) = if parallel == 1 {
         let mut runner = Runner::new(plugins, scenes, options)?;
         let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
         runner.run(jobs, vec![], &mut fan)
+    } else {
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        fan.event(&crate::event::Event::RunStarted {
+            run_dir: &run_dir,
+            jobs: jobs.len(),
+        });
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut rows = std::thread::scope(|scope| -> Result<Vec<crate::measure::Row>> {
+            let mut handles = Vec::new();
+            for k in 0..parallel {
+                let share: Vec<plan::Job> =
+                    jobs.iter().skip(k).step_by(parallel).cloned().collect();
+                let (options, tx) = (options.clone(), tx.clone());
+                handles.push(scope.spawn(move || -> std::io::Result<()> {
+                    let mut runner = Runner::new(plugins, scenes, options)?;
+                    runner.run(&share, vec![], &mut RowSender(tx));
+                    Ok(())
+                }));
+            }
+            drop(tx);
+            let mut rows = Vec::with_capacity(jobs.len());
+            for row in rx {
+                fan.event(&crate::event::Event::JobFinished { row: &row });
+                rows.push(row);
+            }
+            for h in handles {
+                h.join()
+                    .map_err(|_| anyhow::anyhow!("a runner thread panicked"))??;
+            }
+            Ok(rows)
+        })?;
+        rows.sort_by_key(|r| r.label.job);
+        fan.event(&crate::event::Event::RunFinished {
+            rows: &rows,
+            interrupted: false,
+        });
+        (rows, false)
     };
     if let Some(e) = files_out.error {
         bail!("results in {} are incomplete: {e}", run_dir.display());
@@ -761,12 +889,14 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         .collect();
     properties.shrink_to_fit();
     let run_options = RunOptions {
+        // The cold frame is the image judged: nothing is timed, nothing rendered twice.
         samples: SampleCounts {
             dry: 0,
             warmup: 0,
-            wet: 1,
+            wet: 0,
             readback: 1,
             budget_ms: 0,
+            target_ci: 0.0,
         },
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
@@ -787,17 +917,31 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        tess_target_ci: 0.0,
         monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
         sandbox: crate::sandbox::Setting::for_scenes(&scenes, &options),
     };
-    let rows = run_tool_jobs(&renderers, &scenes, &jobs, run_options)?;
-    let outcomes: Vec<conf::Outcome> = rows
+    let names: Vec<String> = renderers
         .iter()
-        .zip(jobs.iter())
-        .map(|(row, job)| conf::outcome(row, &cases[job.scene], &run_dir))
+        .filter_map(|p| p.renderer.as_ref().map(|r| r.name.to_string()))
         .collect();
+    // resvg called directly, beside the plugin's jobs (nothing here is timed).
+    let want_direct = names.iter().any(|n| n == "resvg") && !args.no_direct;
+    let (rows, direct) = std::thread::scope(|scope| {
+        let direct = want_direct.then(|| scope.spawn(|| conf::direct_resvg(&cases, &args.corpus)));
+        let rows = run_tool_jobs_on(&renderers, &scenes, &jobs, run_options, args.jobs.get());
+        (
+            rows,
+            direct.map(|d| d.join().expect("the direct resvg check panicked")),
+        )
+    });
+    let rows = rows?;
+    let pairs: Vec<(&crate::measure::Row, &plan::Job)> = rows.iter().zip(jobs.iter()).collect();
+    let outcomes: Vec<conf::Outcome> = crate::analyze::par_map(&pairs, |(row, job)| {
+        conf::outcome(row, &cases[job.scene], &run_dir)
+    });
     let mut w = csv::Writer::from_path(run_dir.join("conformance.csv"))?;
     for o in &outcomes {
         w.serialize(o)?;
@@ -871,8 +1015,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
     std::fs::create_dir_all(run_dir.join("plots"))?;
     crate::plot::conformance_chart(&run_dir.join("plots/conformance.svg"), &cat_sizes, &bars)
         .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-    if names.iter().any(|n| n == "resvg") && !args.no_direct {
-        let direct = conf::direct_resvg(&cases, &args.corpus);
+    if let Some(direct) = direct {
         let direct_pass = direct.iter().filter(|p| **p).count();
         let plugin_pass = outcomes
             .iter()
@@ -924,6 +1067,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         wet: args.frames.max(1),
         readback: 1,
         budget_ms: 0,
+        target_ci: 0.0,
     };
     let mut jobs = Vec::new();
     for round in 0..args.rounds.max(1) {
@@ -975,6 +1119,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         tess_samples: 0,
         tess_warmup: 0,
         tess_budget_ms: 0,
+        tess_target_ci: 0.0,
         monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
@@ -1064,6 +1209,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         wet: 3,
         readback: 1,
         budget_ms: 0,
+        target_ci: 0.0,
     };
     let mut jobs: Vec<plan::Job> = Vec::new();
     let case_idx: Vec<usize> = (0..cases).collect();
@@ -1126,11 +1272,12 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         tess_samples: 3,
         tess_warmup: 0,
         tess_budget_ms: 200,
+        tess_target_ci: 0.0,
         monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         interrupt: Default::default(),
     };
-    let rows = run_tool_jobs(&plugins, &scenes, &jobs, options)?;
+    let rows = run_tool_jobs_on(&plugins, &scenes, &jobs, options, args.jobs.get())?;
     // Verdicts on the hard cases.
     let mut w = csv::Writer::from_path(run_dir.join("stability.csv"))?;
     w.write_record([
@@ -1335,6 +1482,7 @@ fn generate_files(args: &GenerateArgs) -> Result<()> {
             seed: args.seed,
             size: args.size,
             scale: args.scale,
+            layout: args.layout,
         };
         let path = if one {
             args.out.clone()
@@ -1602,10 +1750,21 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     }
     let asset_scenes: Vec<usize> = (0..scenes.len()).collect();
     let scaling_scenes = if suites.scaling && !tessellators.is_empty() {
+        let mut kinds: Vec<(Primitive, generate::Layout)> = Vec::new();
+        if args.scaling_layout != ScalingLayout::Thesis {
+            kinds.extend(Primitive::ALL.map(|p| (p, generate::Layout::Random)));
+        }
+        if args.scaling_layout != ScalingLayout::Random {
+            // The thesis' own primitives, on its terms.
+            kinds.extend(
+                [Primitive::Triangle, Primitive::Quad, Primitive::Cubic]
+                    .map(|p| (p, generate::Layout::Thesis)),
+            );
+        }
         generated_scenes(
             &run_dir.join("generated/scaling"),
             &scaling_counts(args.scaling_max),
-            &Primitive::ALL,
+            &kinds,
             1,
             &args.scenes,
             &mut scenes,
@@ -1614,7 +1773,8 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         vec![]
     };
     let tolerance_scenes = if suites.tolerance && !tessellators.is_empty() {
-        let curves = [Primitive::Quad, Primitive::Cubic, Primitive::Bezigon];
+        let curves = [Primitive::Quad, Primitive::Cubic, Primitive::Bezigon]
+            .map(|p| (p, generate::Layout::Random));
         generated_scenes(
             &run_dir.join("generated/tolerance"),
             &[20],
@@ -1648,15 +1808,36 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                         knobs,
                         ..plan_options.clone()
                     };
+                    // The render suite's own setting of this knob: that point is its row.
+                    let render_value = args
+                        .knobs
+                        .iter()
+                        .find(|(k, _)| k == spec.name.as_str())
+                        .map(|(_, v)| v.clone())
+                        .unwrap_or_else(|| knob_default_text(&spec.kind));
+                    let reuse = suites.render && value == render_value;
                     for mut job in plan::plan_render(one, assets, &options)? {
+                        if reuse {
+                            // Resolved to the render job's id below, once ids are given.
+                            job.same_as = Some(crate::protocol::JobId(u64::MAX));
+                        }
                         job.label.suite = "sweep".into();
                         // A sweep visits many settings: fewer samples each.
+                        // A sweep visits many settings: fewer samples each, as few as converge.
+                        let base = args.sample_counts();
+                        let adaptive = base.target_ci > 0.0;
                         job.samples = Some(SampleCounts {
-                            dry: args.dry.min(3),
-                            warmup: args.warmup.min(2),
-                            wet: args.frames.clamp(1, 10),
+                            dry: base.dry.min(if adaptive { 5 } else { 3 }),
+                            warmup: base.warmup.min(2),
+                            wet: base.wet.min(if adaptive { 50 } else { 10 }),
                             readback: 1,
-                            budget_ms: args.job_budget_ms(),
+                            // A third of the render suite's budget, and a 5% target.
+                            budget_ms: base.budget_ms / 3,
+                            target_ci: if adaptive {
+                                base.target_ci.max(0.05)
+                            } else {
+                                0.0
+                            },
                         });
                         job.label.setting = Some(format!("{}={value}", spec.name));
                         planned.push(job);
@@ -1664,10 +1845,19 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                 }
             }
         }
+        let first = jobs.len();
         for mut job in planned {
             job.plugin = pi;
             job.label.job = crate::protocol::JobId(jobs.len() as u64);
             jobs.push(job);
+        }
+        for i in first..jobs.len() {
+            if jobs[i].same_as.is_some() {
+                jobs[i].same_as = jobs[first..i]
+                    .iter()
+                    .find(|r| r.label.suite == "render" && r.scene == jobs[i].scene)
+                    .map(|r| r.label.job);
+            }
         }
     }
     let sweep: Vec<(String, String)> = TOLERANCE_SWEEP
@@ -1789,22 +1979,21 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         });
     }
     let options = RunOptions {
-        samples: SampleCounts {
-            dry: args.dry,
-            warmup: args.warmup,
-            wet: args.frames.max(1),
-            readback: 5,
-            budget_ms: args.job_budget_ms(),
-        },
+        samples: args.sample_counts(),
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: args.scenes.init_options(),
         run_dir: run_dir.clone(),
         save_images: !args.no_images,
         accuracy: !args.no_images,
         scene_options: args.scenes.options(),
-        tess_samples: args.tess_samples,
+        tess_samples: args.tess_samples.unwrap_or(40),
         tess_warmup: args.tess_warmup,
         tess_budget_ms: args.tess_budget_ms,
+        tess_target_ci: if args.tess_samples.is_some() {
+            0.0
+        } else {
+            args.precision.max(0.0)
+        },
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {
@@ -1920,6 +2109,20 @@ fn plugin_records(p: &LoadedPlugin, overrides: &[(String, String)]) -> Vec<Plugi
     out
 }
 
+/// A knob's default as the sweep writes its values (`on`, `4`, `area`, `0.1`).
+fn knob_default_text(kind: &vgpu_plugin_api::KnobKind) -> String {
+    use vgpu_plugin_api::KnobKind as K;
+    match kind {
+        K::Bool { default } => if *default { "on" } else { "off" }.into(),
+        K::Int { default, .. } => default.to_string(),
+        K::Choice { choices, default } => choices
+            .get(*default as usize)
+            .map(|c| c.to_string())
+            .unwrap_or_default(),
+        K::Float { default, .. } => default.to_string(),
+    }
+}
+
 /// The settings a sweep visits for a knob: both states of a switch, every choice, and for a
 /// tolerance the tessellation sweep's tolerances within range (else min, default, max).
 pub fn sweep_values(kind: &vgpu_plugin_api::KnobKind, name: &str) -> Vec<String> {
@@ -1969,7 +2172,7 @@ pub fn scaling_counts(max: usize) -> Vec<usize> {
 fn generated_scenes(
     dir: &Path,
     counts: &[usize],
-    kinds: &[Primitive],
+    kinds: &[(Primitive, generate::Layout)],
     seed: u64,
     scene_args: &SceneArgs,
     scenes: &mut Vec<plan::SceneEntry>,
@@ -1977,21 +2180,28 @@ fn generated_scenes(
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut files = vec![];
     let mut meta = vec![];
-    for &kind in kinds {
+    for &(kind, layout) in kinds {
+        let mut seen = std::collections::BTreeSet::new();
         for &n in counts {
-            let path = dir.join(format!("{}-{n}.svg", kind.name()));
-            std::fs::write(
-                &path,
-                generate::generate(&GenerateOptions::new(kind, n, seed)),
-            )
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            // The thesis grid draws floor(sqrt n)^2: counts that draw the same are one scene.
+            let drawn = layout.drawn(n);
+            if drawn == 0 || !seen.insert(drawn) {
+                continue;
+            }
+            let label = plan::primitive_label(kind, layout);
+            let path = dir.join(format!("{label}-{drawn}.svg"));
+            let options = GenerateOptions {
+                layout,
+                ..GenerateOptions::new(kind, drawn, seed)
+            };
+            std::fs::write(&path, generate::generate(&options))
+                .with_context(|| format!("cannot write {}", path.display()))?;
             let name = format!(
-                "{}/{}-{n}.svg",
+                "{}/{label}-{drawn}.svg",
                 dir.file_name().unwrap_or_default().to_string_lossy(),
-                kind.name()
             );
             files.push((name, path));
-            meta.push((kind, n));
+            meta.push((kind, drawn, layout));
         }
     }
     let first = scenes.len();
@@ -2022,8 +2232,18 @@ fn new_run_info(
         args: serde_json::to_value(args)?,
         machine,
         options: [
-            ("frames", args.frames.to_string()),
-            ("dry", args.dry.to_string()),
+            (
+                "frames",
+                args.frames.map_or_else(
+                    || format!("adaptive (at most 200, {} precision)", args.precision),
+                    |n| n.to_string(),
+                ),
+            ),
+            (
+                "dry",
+                args.dry
+                    .map_or_else(|| "adaptive (at most 30)".to_string(), |n| n.to_string()),
+            ),
             ("warmup", args.warmup.to_string()),
             ("size", args.size.to_string()),
             ("timeout_s", args.timeout.to_string()),

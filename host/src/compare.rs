@@ -21,6 +21,8 @@ pub struct Thresholds {
     pub accuracy_pct: f64,
     /// Bootstrap resamples.
     pub resamples: usize,
+    /// Whether rows measured under interference are judged anyway.
+    pub judge_noisy: bool,
 }
 
 /// One compared timing of one job.
@@ -128,6 +130,9 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         let seed = k
             .bytes()
             .fold(0x5EED_u64, |h, b| h.rotate_left(5) ^ b as u64);
+        // A row measured under interference says nothing about the plugin: not judged.
+        let noisy = !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some());
+        let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
                 c.timings.push(TimingChange {
@@ -136,7 +141,13 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
                     old_ns,
                     new_ns,
                     change,
-                    verdict: verdict(&change, th.time),
+                    verdict: if wrong {
+                        Verdict::WrongImage
+                    } else if noisy {
+                        Verdict::Noisy
+                    } else {
+                        verdict(&change, th.time)
+                    },
                 });
             }
         };
@@ -272,8 +283,17 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         }
     }
     let count = |v: Verdict| c.timings.iter().filter(|t| t.verdict == v).count();
+    let mut unjudged = String::new();
+    for (v, what) in [
+        (Verdict::Noisy, "noisy (measured under interference)"),
+        (Verdict::WrongImage, "timing a wrong image"),
+    ] {
+        if count(v) > 0 {
+            unjudged += &format!(", {} {what}, not judged", count(v));
+        }
+    }
     out += &format!(
-        "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1): {} slower, {} faster, {} unchanged; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
+        "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1): {} slower, {} faster, {} unchanged{unjudged}; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
         c.timings.len(),
         th.time * 100.0,
         count(Verdict::Slower),

@@ -227,36 +227,33 @@ pub fn tally(outcomes: &[Outcome]) -> Tally {
 /// test (`true` = pass), for checking that the host changes nothing.
 pub fn direct_resvg(cases: &[TestCase], corpus: &Path) -> Vec<bool> {
     let fontdb = crate::scene::font_database(&scene_options(corpus));
-    cases
-        .iter()
-        .map(|case| {
-            let render = || -> Option<bool> {
-                let data = std::fs::read(&case.svg).ok()?;
-                let opt = usvg::Options {
-                    fontdb: fontdb.clone(),
-                    resources_dir: case.svg.parent().map(Path::to_path_buf),
-                    ..usvg::Options::default()
-                };
-                let tree = usvg::Tree::from_data(&data, &opt).ok()?;
-                let reference = reference(&case.png)?;
-                let mut pixmap = resvg::tiny_skia::Pixmap::new(reference.width, reference.height)?;
-                let ts = resvg::tiny_skia::Transform::from_scale(
-                    reference.width as f32 / tree.size().width(),
-                    reference.height as f32 / tree.size().height(),
-                );
-                resvg::render(&tree, ts, &mut pixmap.as_mut());
-                let mut out = pixmap.take();
-                crate::analyze::unpremultiply(&mut out);
-                let out = Rgba {
-                    width: reference.width,
-                    height: reference.height,
-                    data: out,
-                };
-                Some(compare(&reference, &out, 1).ok()?.differing == 0)
+    crate::analyze::par_map(cases, |case| {
+        let render = || -> Option<bool> {
+            let data = std::fs::read(&case.svg).ok()?;
+            let opt = usvg::Options {
+                fontdb: fontdb.clone(),
+                resources_dir: case.svg.parent().map(Path::to_path_buf),
+                ..usvg::Options::default()
             };
-            render().unwrap_or(false)
-        })
-        .collect()
+            let tree = usvg::Tree::from_data(&data, &opt).ok()?;
+            let reference = reference(&case.png)?;
+            let mut pixmap = resvg::tiny_skia::Pixmap::new(reference.width, reference.height)?;
+            let ts = resvg::tiny_skia::Transform::from_scale(
+                reference.width as f32 / tree.size().width(),
+                reference.height as f32 / tree.size().height(),
+            );
+            resvg::render(&tree, ts, &mut pixmap.as_mut());
+            let mut out = pixmap.take();
+            crate::analyze::unpremultiply(&mut out);
+            let out = Rgba {
+                width: reference.width,
+                height: reference.height,
+                data: out,
+            };
+            Some(compare(&reference, &out, 1).ok()?.differing == 0)
+        };
+        render().unwrap_or(false)
+    })
 }
 
 /// The scenes of the suite, each at its reference's size.
@@ -265,9 +262,10 @@ pub fn scenes(cases: &[TestCase], options: &SceneOptions) -> Vec<SceneEntry> {
         .iter()
         .map(|c| (c.name.clone(), c.svg.clone()))
         .collect();
-    let mut entries = crate::plan::load_scenes(&files, options);
-    for (e, c) in entries.iter_mut().zip(cases) {
-        e.size = reference(&c.png).map(|r| (r.width, r.height));
+    let mut entries = crate::plan::load_scenes_parallel(&files, options);
+    let sizes = crate::analyze::par_map(cases, |c| reference(&c.png).map(|r| (r.width, r.height)));
+    for (e, size) in entries.iter_mut().zip(sizes) {
+        e.size = size;
     }
     entries
 }

@@ -51,6 +51,43 @@ impl Primitive {
     }
 }
 
+/// Where the primitives go.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Layout {
+    /// Random positions and rotations on the canvas, every primitive the same size.
+    #[default]
+    Random,
+    /// The thesis' svg-generator: in a `viewBox="0 0 100 100"`, a floor(sqrt N) x floor(sqrt N)
+    /// grid of one unit shape (corners at +-0.5) scaled to 60% of its cell, so primitives
+    /// shrink as N grows, the i-th rotated by i/N pi; a triangle is `M L L Z`, a quadratic
+    /// `M Q Z` and a cubic `M C Z` (one segment each). Draws floor(sqrt N)^2 primitives.
+    Thesis,
+}
+
+impl Layout {
+    /// How many primitives a scene of `count` has in this layout.
+    pub fn drawn(self, count: usize) -> usize {
+        match self {
+            Layout::Random => count,
+            Layout::Thesis => {
+                let g = (count as f64).sqrt().floor() as usize;
+                g * g
+            }
+        }
+    }
+}
+
 /// What to generate.
 #[derive(Clone, Copy, Debug)]
 pub struct GenerateOptions {
@@ -62,8 +99,10 @@ pub struct GenerateOptions {
     pub seed: u64,
     /// Canvas side in pixels.
     pub size: f64,
-    /// Radius of every primitive in pixels.
+    /// Radius of every primitive in pixels (random layout).
     pub scale: f64,
+    /// Where the primitives go.
+    pub layout: Layout,
 }
 
 impl GenerateOptions {
@@ -75,6 +114,15 @@ impl GenerateOptions {
             seed,
             size: 512.0,
             scale: 8.0,
+            layout: Layout::Random,
+        }
+    }
+
+    /// The same in the thesis' grid layout.
+    pub fn thesis(kind: Primitive, count: usize) -> Self {
+        GenerateOptions {
+            layout: Layout::Thesis,
+            ..GenerateOptions::new(kind, count, 0)
         }
     }
 }
@@ -85,6 +133,9 @@ fn unit(rng: &mut SplitMix64) -> f64 {
 
 /// The SVG text of one generated scene.
 pub fn generate(o: &GenerateOptions) -> String {
+    if o.layout == Layout::Thesis {
+        return generate_thesis(o);
+    }
     let mut rng = SplitMix64::new(o.seed ^ (o.kind as u64).wrapping_mul(0x9E37_79B9));
     let mut s = String::with_capacity(o.count * 96 + 256);
     let _ = writeln!(
@@ -180,6 +231,109 @@ pub fn generate(o: &GenerateOptions) -> String {
     s
 }
 
+/// The unit shape of `kind` (corners at +-0.5) as path segments of points.
+fn unit_shape(kind: Primitive) -> (&'static str, Vec<(f64, f64)>) {
+    use std::f64::consts::PI;
+    match kind {
+        Primitive::Triangle => ("MLLZ", vec![(-0.5, 0.5), (0.5, 0.5), (0.0, -0.5)]),
+        Primitive::Quad => ("MQZ", vec![(-0.5, 0.5), (0.0, -0.5), (0.5, 0.5)]),
+        Primitive::Cubic => (
+            "MCZ",
+            vec![(-0.5, 0.5), (-0.5, -0.5), (0.5, -0.5), (0.5, 0.5)],
+        ),
+        Primitive::Line => ("ML", vec![(-0.5, -0.5), (0.5, 0.5)]),
+        Primitive::Polygon => (
+            "MLLLLLZ",
+            (0..6)
+                .map(|i| {
+                    let a = i as f64 * PI / 3.0;
+                    (0.5 * a.cos(), 0.5 * a.sin())
+                })
+                .collect(),
+        ),
+        Primitive::Bezigon => {
+            let k = 0.5 * 0.5523;
+            (
+                "MCCCCZ",
+                vec![
+                    (0.5, 0.0),
+                    (0.5, k),
+                    (k, 0.5),
+                    (0.0, 0.5),
+                    (-k, 0.5),
+                    (-0.5, k),
+                    (-0.5, 0.0),
+                    (-0.5, -k),
+                    (-k, -0.5),
+                    (0.0, -0.5),
+                    (k, -0.5),
+                    (0.5, -k),
+                    (0.5, 0.0),
+                ],
+            )
+        }
+    }
+}
+
+/// The thesis layout (see [`Layout::Thesis`]); coordinates are written out, not transformed.
+fn generate_thesis(o: &GenerateOptions) -> String {
+    let g = (o.count as f64).sqrt().floor() as usize;
+    let n = g * g;
+    let mut s = String::with_capacity(n * 96 + 256);
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{0}" viewBox="0 0 100 100">"#,
+        o.size
+    );
+    let _ = writeln!(
+        s,
+        "<!-- vgpu-bench generate: {n} {} primitives, thesis layout ({g} x {g} grid for {}) -->",
+        o.kind.name(),
+        o.count
+    );
+    let (verbs, pts) = unit_shape(o.kind);
+    let cell = if g > 0 { 100.0 / g as f64 } else { 0.0 };
+    let scale = 0.6 * cell;
+    for i in 0..n {
+        let (cx, cy) = (
+            (i % g) as f64 * cell + cell / 2.0,
+            (i / g) as f64 * cell + cell / 2.0,
+        );
+        let rot = i as f64 / o.count.max(1) as f64 * std::f64::consts::PI;
+        let (c, sn) = (rot.cos(), rot.sin());
+        let at = |p: (f64, f64)| {
+            let (x, y) = (p.0 * scale, p.1 * scale);
+            format!("{:.4} {:.4}", cx + x * c - y * sn, cy + x * sn + y * c)
+        };
+        let mut d = String::new();
+        let mut k = 0;
+        for v in verbs.chars() {
+            let take = match v {
+                'M' | 'L' => 1,
+                'Q' => 2,
+                'C' => 3,
+                _ => 0,
+            };
+            d.push(v);
+            let parts: Vec<String> = pts[k..k + take].iter().map(|&p| at(p)).collect();
+            d += &parts.join(" ");
+            k += take;
+        }
+        let hue = (i * 360 / n.max(1)) as u32;
+        if o.kind == Primitive::Line {
+            let _ = writeln!(
+                s,
+                r#"<path d="{d}" fill="none" stroke="hsl({hue},70%,40%)" stroke-width="{:.4}"/>"#,
+                scale / 8.0
+            );
+        } else {
+            let _ = writeln!(s, r#"<path d="{d}" fill="hsl({hue},70%,50%)"/>"#);
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -192,5 +346,32 @@ mod tests {
             assert_ne!(a, generate(&GenerateOptions::new(kind, 37, 8)), "{kind:?}");
             assert_eq!(a.matches("<path ").count(), 37, "{kind:?}");
         }
+    }
+
+    #[test]
+    fn the_thesis_layout_is_a_shrinking_grid_of_single_segment_shapes() {
+        let svg = generate(&GenerateOptions::thesis(Primitive::Quad, 10));
+        // floor(sqrt 10) = 3: a 3 x 3 grid.
+        assert_eq!(svg.matches("<path ").count(), 9);
+        assert_eq!(Layout::Thesis.drawn(10), 9);
+        assert!(svg.contains(r#"viewBox="0 0 100 100""#));
+        let first = svg.lines().find(|l| l.starts_with("<path")).unwrap();
+        assert_eq!(first.matches('Q').count(), 1, "{first}");
+        assert!(first.contains('Z'));
+        // Primitives shrink as N grows: 60% of a cell.
+        let big = generate(&GenerateOptions::thesis(Primitive::Triangle, 4));
+        let small = generate(&GenerateOptions::thesis(Primitive::Triangle, 400));
+        let width = |svg: &str| -> f64 {
+            let line = svg.lines().find(|l| l.starts_with("<path")).unwrap();
+            let d = line.split('"').nth(1).unwrap();
+            let nums: Vec<f64> = d
+                .split(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-'))
+                .filter_map(|t| t.parse().ok())
+                .collect();
+            let xs: Vec<f64> = nums.iter().step_by(2).copied().collect();
+            xs.iter().cloned().fold(f64::MIN, f64::max)
+                - xs.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        assert!(width(&big) > 5.0 * width(&small));
     }
 }

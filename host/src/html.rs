@@ -140,6 +140,26 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         let _ = write!(h, "{}<br>", esc(&line));
     }
     h += "</p>\n";
+    let identical = crate::report::identical_settings(&crate::report::sweep_points(rows));
+    if !identical.is_empty() {
+        h += "<p>";
+        for line in identical {
+            let _ = write!(h, "{}<br>", esc(&line));
+        }
+        h += "</p>\n";
+    }
+    let qualified = crate::report::qualified_lines(rows);
+    if !qualified.is_empty() {
+        let _ = write!(
+            h,
+            "<h2>Qualified numbers</h2>\n<details><summary>{} rows measured under interference or timing a wrong image</summary>\n<p>",
+            qualified.len()
+        );
+        for line in qualified {
+            let _ = write!(h, "{}<br>", esc(&line));
+        }
+        h += "</p></details>\n";
+    }
 
     for t in crate::report::result_tables(rows) {
         let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));

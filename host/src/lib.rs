@@ -18,6 +18,7 @@ pub mod plan;
 pub mod protocol;
 pub mod monitor;
 pub mod process;
+pub mod noise;
 pub mod sandbox;
 pub mod runner;
 pub mod worker;

@@ -48,6 +48,9 @@ fn fill_error(
     Ok(worst)
 }
 
+/// The share of visibly-off pixels past which a frame is a wrong image.
+pub const WRONG_IMAGE: f64 = 0.10;
+
 /// How a job ended. Displayed as the `status` column.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Status {
@@ -248,6 +251,31 @@ pub struct Row {
     /// Set when a host-side analysis of the row ran past its budget and was skipped.
     #[serde(default)]
     pub analysis: Option<String>,
+    /// How the render job's series ended (adaptive sampling) and how frames were batched.
+    #[serde(default)]
+    pub sampling: Option<Sampling>,
+    /// Set when the job was measured under interference: why (`other processes used 95% of
+    /// a core`, `drift: second half 12% slower`). `compare` calls no noisy row slower or
+    /// faster.
+    #[serde(default)]
+    pub noisy: Option<String>,
+    /// What the machine did during the job (load, other processes, steal).
+    #[serde(default)]
+    pub interference: Option<crate::noise::Interference>,
+    /// A hash of the last frame's pixels (sweeps see settings that render the same).
+    #[serde(default)]
+    pub frame_hash: Option<String>,
+}
+
+/// How a render job's sample series ended.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sampling {
+    /// Frames timed together per wet sample.
+    pub batch: u32,
+    /// The dry series: `converged`, `capped (time)`, `capped (count)` or `fixed`.
+    pub dry: String,
+    /// The wet series, likewise.
+    pub wet: String,
 }
 
 /// Area conservation of a tessellation: for each fill, the summed triangle area against the
@@ -361,6 +389,10 @@ impl Row {
             area: None,
             monitor: None,
             analysis: None,
+            sampling: None,
+            noisy: None,
+            interference: None,
+            frame_hash: None,
         }
     }
 
@@ -431,7 +463,25 @@ impl Row {
             .map(|p| (p.key.into(), p.value.into()))
             .collect();
         row.image = image;
+        row.sampling = Some(Sampling {
+            batch: s.batch.max(1),
+            dry: s.dry_end,
+            wet: s.wet_end,
+        });
         row
+    }
+
+    /// Why the job's frame is wrong, when it is: more than [`WRONG_IMAGE`] of its pixels
+    /// visibly off the reference (a missing, extra or wrongly filled shape; anti-aliasing
+    /// stays under it). Its timings then time the wrong picture.
+    pub fn wrong_image(&self) -> Option<String> {
+        let a = self.accuracy.as_ref()?;
+        (a.large_share() > WRONG_IMAGE).then(|| {
+            format!(
+                "{:.0}% of its pixels are visibly off the reference",
+                a.large_share() * 100.0
+            )
+        })
     }
 
     /// Whether the job measured successfully.

@@ -22,8 +22,8 @@ pub struct SceneEntry {
     pub path: PathBuf,
     /// The lowered scene, or why it could not be loaded.
     pub loaded: Result<LoadedScene, SceneError>,
-    /// For generated scenes: the primitive kind and count.
-    pub generated: Option<(Primitive, usize)>,
+    /// For generated scenes: the primitive kind, how many were drawn, and the layout.
+    pub generated: Option<(Primitive, usize, crate::generate::Layout)>,
     /// An exact output size (conformance renders at the reference image's size).
     pub size: Option<(u32, u32)>,
 }
@@ -73,14 +73,42 @@ pub fn load_scenes(files: &[(String, PathBuf)], options: &scene::SceneOptions) -
     let fontdb = scene::font_database(options);
     files
         .iter()
-        .map(|(name, path)| SceneEntry {
-            name: name.clone(),
-            path: path.clone(),
-            loaded: scene::load_with(path, &fontdb, &options.resource_roots),
-            generated: None,
-            size: None,
-        })
+        .map(|(name, path)| load_one(name, path, &fontdb, options))
         .collect()
+}
+
+/// [`load_scenes`] on every core, for tool runs that time nothing (their rows' parse and
+/// lowering times are then measured beside other parses).
+pub fn load_scenes_parallel(
+    files: &[(String, PathBuf)],
+    options: &scene::SceneOptions,
+) -> Vec<SceneEntry> {
+    let fontdb = scene::font_database(options);
+    crate::analyze::par_map(files, |(name, path)| load_one(name, path, &fontdb, options))
+}
+
+fn load_one(
+    name: &str,
+    path: &Path,
+    fontdb: &std::sync::Arc<usvg::fontdb::Database>,
+    options: &scene::SceneOptions,
+) -> SceneEntry {
+    SceneEntry {
+        name: name.to_string(),
+        path: path.to_path_buf(),
+        loaded: scene::load_with(path, fontdb, &options.resource_roots),
+        generated: None,
+        size: None,
+    }
+}
+
+/// A generated scene's primitive as rows name it: `triangle`, or `thesis-triangle` in the
+/// thesis' grid layout.
+pub fn primitive_label(kind: Primitive, layout: crate::generate::Layout) -> String {
+    match layout {
+        crate::generate::Layout::Random => kind.name().to_string(),
+        crate::generate::Layout::Thesis => format!("thesis-{}", kind.name()),
+    }
 }
 
 /// What a job measures.
@@ -112,6 +140,9 @@ pub struct Job {
     pub settled: Option<Status>,
     /// Sample counts for this job, when not the run's (sweeps take fewer).
     pub samples: Option<crate::protocol::SampleCounts>,
+    /// The same measurement as this earlier job (a sweep's default point is the render
+    /// suite's row): its row is reused, relabelled, instead of measuring twice.
+    pub same_as: Option<crate::protocol::JobId>,
 }
 
 /// Knob values from the command line: `name=value`.
@@ -248,7 +279,7 @@ pub fn plan_render(
                     width,
                     height,
                     suite: "render".into(),
-                    primitive: entry.generated.map(|g| g.0.name().to_string()),
+                    primitive: entry.generated.map(|g| primitive_label(g.0, g.2)),
                     primitives: entry.generated.map(|g| g.1),
                     setting: None,
                 },
@@ -257,6 +288,7 @@ pub fn plan_render(
                 scene: si,
                 knobs: knobs.clone(),
                 settled,
+                same_as: None,
                 samples: None,
             });
         }
@@ -350,7 +382,7 @@ pub fn plan_tessellation(
                         width: 0,
                         height: 0,
                         suite: suite.name.to_string(),
-                        primitive: entry.generated.map(|g| g.0.name().to_string()),
+                        primitive: entry.generated.map(|g| primitive_label(g.0, g.2)),
                         primitives: entry.generated.map(|g| g.1),
                         setting: None,
                     },
@@ -361,6 +393,7 @@ pub fn plan_tessellation(
                     scene: si,
                     knobs: knobs.clone(),
                     settled,
+                    same_as: None,
                     samples: None,
                 });
             }

@@ -408,7 +408,7 @@ impl Default for ForkWatch {
 }
 
 /// Tasks (threads included) on the system: the fourth field of `/proc/loadavg`, `R/T`.
-fn system_tasks() -> Option<u64> {
+pub fn system_tasks() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/loadavg").ok()?;
     text.split_whitespace()
         .nth(3)?
@@ -431,7 +431,7 @@ pub fn busy_after_job(group: &Group, since: Instant, cpu_then: u64) -> Option<f6
         let wall = from.elapsed().as_nanos().max(1) as f64;
         Some((cpu.saturating_sub(cpu_from) as f64 / wall, cpu))
     };
-    let (share, _) = window(since, cpu_then, Duration::from_millis(10))?;
+    let (share, _) = window(since, cpu_then, Duration::from_millis(3))?;
     if share < 0.5 {
         return None;
     }

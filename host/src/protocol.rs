@@ -21,7 +21,7 @@ impl std::fmt::Display for JobId {
 }
 
 /// How many samples of each stage to take.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SampleCounts {
     /// Dry samples: a fresh `prepare` plus the first frame after it.
     pub dry: usize,
@@ -36,6 +36,11 @@ pub struct SampleCounts {
     /// frame (vello on a software adapter) costs seconds, not its timeout; 0: no limit.
     #[serde(default)]
     pub budget_ms: u64,
+    /// Adaptive sampling: a series stops once its median's 95% confidence interval is
+    /// within this share of the median (`dry` and `wet` are then the most samples it may
+    /// take); 0: exactly `dry` and `wet` samples (no early stop).
+    #[serde(default)]
+    pub target_ci: f64,
 }
 
 impl Default for SampleCounts {
@@ -46,6 +51,7 @@ impl Default for SampleCounts {
             wet: 50,
             readback: 5,
             budget_ms: 0,
+            target_ci: 0.0,
         }
     }
 }
@@ -93,6 +99,10 @@ pub struct TessJob {
     /// Once this many milliseconds of calls are spent, sampling stops (after at least 3), so
     /// that huge scenes cost seconds, not minutes.
     pub budget_ms: u64,
+    /// Adaptive sampling: stop once the median's 95% interval is within this share of it
+    /// (after at least 5 calls); 0: `samples` calls, within the budget.
+    #[serde(default)]
+    pub target_ci: f64,
     /// Whether the meshes of the last call are sent back (for geometry checks).
     pub return_meshes: bool,
 }
@@ -171,6 +181,20 @@ pub struct RenderSamples {
     pub premultiplied: bool,
     /// Where the last frame was written.
     pub image: Option<PathBuf>,
+    /// Frames timed together per wet sample (sub-millisecond frames are batched so a sample
+    /// stays well above timer and scheduler noise); `wet_ns` holds per-frame times.
+    #[serde(default = "one")]
+    pub batch: u32,
+    /// How the dry series ended: `converged`, `capped (time)`, `capped (count)` or `fixed`.
+    #[serde(default)]
+    pub dry_end: String,
+    /// How the wet series ended.
+    #[serde(default)]
+    pub wet_end: String,
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// Raw timings of one tessellation job, in nanoseconds.

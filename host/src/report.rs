@@ -347,6 +347,11 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
         "gpu_mem_peak_mb",
         "monitor_missed_deadlines",
         "counters",
+        "noisy",
+        "wet_sampling",
+        "dry_sampling",
+        "batch",
+        "wrong_image",
     ])?;
     let opt = |v: Option<f64>| v.map(ms).unwrap_or_default();
     for r in rows {
@@ -424,6 +429,20 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
             }),
             monitor_field(r, |m| Some(m.missed_deadlines.to_string())),
             counters.join(" "),
+            r.noisy.clone().unwrap_or_default(),
+            r.sampling
+                .as_ref()
+                .map(|s| s.wet.clone())
+                .unwrap_or_default(),
+            r.sampling
+                .as_ref()
+                .map(|s| s.dry.clone())
+                .unwrap_or_default(),
+            r.sampling
+                .as_ref()
+                .map(|s| s.batch.to_string())
+                .unwrap_or_default(),
+            r.wrong_image().unwrap_or_default(),
         ])?;
     }
     w.flush()
@@ -486,6 +505,9 @@ pub struct SweepPoint {
     pub pareto: bool,
     /// Scenes that did not render (unsupported settings and failures).
     pub failed: usize,
+    /// Another setting of the same knob whose frames are identical to this one's on every
+    /// scene both rendered (`msaa=2` renders as `msaa=4` on this adapter): one point.
+    pub same_as: Option<String>,
 }
 
 /// Aggregates the sweep rows per (renderer, setting) and marks each renderer's Pareto front.
@@ -535,6 +557,7 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                     differing_pct: f64::NAN,
                     pareto: false,
                     failed,
+                    same_as: None,
                 };
             }
             let n = ok.len() as f64;
@@ -559,14 +582,52 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                 }),
                 pareto: false,
                 failed,
+                same_as: None,
             }
         })
         .collect();
+    // Settings of one knob that render byte-identical frames on every scene: one point.
+    let frames = |plugin: &str, setting: &str| -> BTreeMap<String, String> {
+        rows.iter()
+            .filter(|r| {
+                r.label.suite == "sweep"
+                    && r.label.plugin == plugin
+                    && r.label.setting.as_deref() == Some(setting)
+                    && r.is_ok()
+            })
+            .filter_map(|r| Some((r.label.scene.clone(), r.frame_hash.clone()?)))
+            .collect()
+    };
+    for i in 0..out.len() {
+        let knob = |s: &str| s.split_once('=').map(|p| p.0.to_string());
+        for j in 0..i {
+            if out[j].plugin != out[i].plugin
+                || knob(&out[j].setting) != knob(&out[i].setting)
+                || out[j].same_as.is_some()
+            {
+                continue;
+            }
+            let (a, b) = (
+                frames(&out[i].plugin, &out[i].setting),
+                frames(&out[j].plugin, &out[j].setting),
+            );
+            if !a.is_empty() && a == b {
+                out[i].same_as = Some(out[j].setting.clone());
+                break;
+            }
+        }
+    }
     let plugins: Vec<String> = out.iter().map(|p| p.plugin.clone()).collect();
     for plugin in plugins {
-        // Settings that skipped scenes are not comparable, so they stay off the front.
+        // Settings that skipped scenes are not comparable, so they stay off the front; a
+        // setting that renders as another is that other's point.
         let idx: Vec<usize> = (0..out.len())
-            .filter(|&i| out[i].plugin == plugin && out[i].scenes > 0 && out[i].failed == 0)
+            .filter(|&i| {
+                out[i].plugin == plugin
+                    && out[i].scenes > 0
+                    && out[i].failed == 0
+                    && out[i].same_as.is_none()
+            })
             .collect();
         let pts: Vec<(f64, f64)> = idx
             .iter()
@@ -604,7 +665,10 @@ pub fn sweep_table(points: &[SweepPoint]) -> comfy_table::Table {
         };
         t.add_row([
             p.plugin.clone(),
-            p.setting.clone(),
+            match &p.same_as {
+                Some(other) => format!("{} (renders as {other})", p.setting),
+                None => p.setting.clone(),
+            },
             if p.failed > 0 {
                 format!("{} ({} not run)", p.scenes, p.failed)
             } else {
@@ -618,6 +682,21 @@ pub fn sweep_table(points: &[SweepPoint]) -> comfy_table::Table {
         ]);
     }
     t
+}
+
+/// One line per sweep setting that renders exactly as another of the same knob.
+pub fn identical_settings(points: &[SweepPoint]) -> Vec<String> {
+    points
+        .iter()
+        .filter_map(|p| {
+            p.same_as.as_ref().map(|other| {
+                format!(
+                    "sweep: {} {} renders as {other} on this adapter (identical frames on {} scenes): one point",
+                    p.plugin, p.setting, p.scenes
+                )
+            })
+        })
+        .collect()
 }
 
 /// Writes `accuracy_cost.csv` (one line per sweep job, then one per aggregated setting) and
@@ -1068,12 +1147,18 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
         "cold ms",
         "dry ms",
         "wet ms (95% CI)",
+        "samples",
         "p95/med",
         "readback ms",
         "error vs ref",
     ]);
     let f = |v: Option<f64>| v.map(ms).unwrap_or_else(|| "-".into());
     for r in rows {
+        let samples = match (&r.wet, &r.sampling) {
+            (Some(e), Some(s)) if s.wet.starts_with("capped") => format!("{} capped", e.n),
+            (Some(e), _) => e.n.to_string(),
+            _ => "-".into(),
+        };
         let wet = r.wet.as_ref().map(|e| {
             format!(
                 "{} ({}..{})",
@@ -1087,7 +1172,7 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
             .as_ref()
             .filter(|e| e.median > 0.0)
             .map(|e| format!("{:.2}", e.p95 / e.median));
-        let mut status = r.status.clone();
+        let mut status = status_cell(r);
         if status.chars().count() > 60 {
             status = status.chars().take(57).collect::<String>() + "...";
         }
@@ -1099,6 +1184,7 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
             f(r.cold_ns().map(|v| v as f64)),
             f(r.dry.as_ref().map(|e| e.median)),
             wet.unwrap_or_else(|| "-".into()),
+            samples,
             stability.unwrap_or_else(|| "-".into()),
             f(r.readback.as_ref().map(|e| e.median)),
             r.accuracy
@@ -1114,6 +1200,40 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
         ]);
     }
     t
+}
+
+/// A row's status as tables show it: `ok`, and what qualifies its numbers (`ok · noisy`,
+/// `ok · wrong image`).
+pub fn status_cell(r: &Row) -> String {
+    let mut s = r.status.clone();
+    if r.wrong_image().is_some() {
+        s += " · wrong image";
+    }
+    if r.noisy.is_some() {
+        s += " · noisy";
+    }
+    s
+}
+
+/// One line per row whose numbers are qualified: measured under interference, or timing a
+/// wrong picture.
+pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
+    let mut out = Vec::new();
+    for r in rows {
+        if let Some(why) = &r.noisy {
+            out.push(format!(
+                "noisy: {} / {}: {why}",
+                r.label.plugin, r.label.scene
+            ));
+        }
+        if let Some(why) = r.wrong_image() {
+            out.push(format!(
+                "wrong image: {} / {}: {why} (its timings time a wrong picture; `compare` does not judge them)",
+                r.label.plugin, r.label.scene
+            ));
+        }
+    }
+    out
 }
 
 /// An empty table in the house preset with `header`.
@@ -1183,16 +1303,27 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
         "slope us/prim (95% CI)",
         "intercept ms (95% CI)",
         "r2",
+        "us/triangle",
         "thesis (lyon)",
     ]);
-    for f in scaling_fits(&scaling_points(rows))
+    let fits = scaling_fits(&scaling_points(rows));
+    for f in fits
         .iter()
         .filter(|f| f.x == "primitives" && f.series != "all")
     {
-        let thesis = THESIS_FITS
+        // The thesis measured its own generator's shrinking grid: compared on those terms only.
+        let thesis = match f.primitive.strip_prefix("thesis-") {
+            Some(kind) => THESIS_FITS
+                .iter()
+                .find(|(p, ..)| *p == kind)
+                .map(|(_, s, i, r2)| format!("{:.3} us, {i:+.4} ms, r2 {r2}", s * 1e3))
+                .unwrap_or_else(|| "-".into()),
+            None => "other generator".into(),
+        };
+        let per_triangle = fits
             .iter()
-            .find(|(p, ..)| *p == f.primitive)
-            .map(|(_, s, i, r2)| format!("{:.3} us, {i:+.4} ms, r2 {r2}", s * 1e3))
+            .find(|g| g.x == "triangles" && g.plugin == f.plugin && g.primitive == f.primitive)
+            .map(|g| format!("{:.4}", g.fit.slope * 1e3))
             .unwrap_or_else(|| "-".into());
         t.add_row([
             f.plugin.clone(),
@@ -1201,6 +1332,7 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
             format!("{:.4} ± {:.4}", f.fit.slope * 1e3, f.fit.slope_ci * 1e3),
             format!("{:+.4} ± {:.4}", f.fit.intercept, f.fit.intercept_ci),
             format!("{:.4}", f.fit.r2),
+            per_triangle,
             thesis,
         ]);
     }
@@ -1372,6 +1504,12 @@ impl Reporter for TerminalReporter {
                     println!("{}", t.table);
                 }
                 for line in status_counts(rows) {
+                    println!("{line}");
+                }
+                for line in qualified_lines(rows) {
+                    println!("{line}");
+                }
+                for line in identical_settings(&sweep_points(rows)) {
                     println!("{line}");
                 }
                 monitor_lines(rows);

@@ -39,8 +39,10 @@ pub struct RunOptions {
     pub tess_samples: usize,
     /// Discarded calls before them.
     pub tess_warmup: usize,
-    /// Time after which a tessellation job stops taking samples (it takes at least 3).
+    /// Time after which a tessellation job stops taking samples (it takes at least 5).
     pub tess_budget_ms: u64,
+    /// Adaptive tessellation sampling's target CI width (0: fixed counts).
+    pub tess_target_ci: f64,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
@@ -135,6 +137,17 @@ struct Worker {
     replies: Receiver<Line>,
 }
 
+/// A 64-bit FNV-1a hash of a frame's pixels, in hex: frames of two settings are the same
+/// picture when their hashes are.
+pub fn frame_hash(data: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in data {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
 /// The status of a worker that ended on its own.
 pub fn status_from_exit(status: ExitStatus) -> Status {
     match (status.signal(), status.code()) {
@@ -166,7 +179,34 @@ pub fn worker_command(
     if let Some(t) = temp {
         cmd.env("TMPDIR", t);
     }
+    if !randomize_layout() {
+        use std::os::unix::process::CommandExt;
+        // SAFETY: personality is async-signal-safe; it only sets the flag the exec reads.
+        unsafe {
+            cmd.pre_exec(|| {
+                let current = libc::personality(0xffff_ffff);
+                if current != -1 {
+                    libc::personality((current | libc::ADDR_NO_RANDOMIZE) as libc::c_ulong);
+                }
+                Ok(())
+            });
+        }
+    }
     Ok(cmd)
+}
+
+static RANDOMIZE_LAYOUT: AtomicBool = AtomicBool::new(false);
+
+/// Keeps address-space randomization on in workers (`--randomize-layout`). Off by default:
+/// where the heap and libraries land changes a plugin's speed by up to 1.5x from one worker
+/// process to the next (lyon tessellating the tiger: 1.93 to 3.01 ms over four identical
+/// runs with it, 1.94 to 1.98 ms without), which no confidence interval of one run can see.
+pub fn set_randomize_layout(on: bool) {
+    RANDOMIZE_LAYOUT.store(on, Ordering::SeqCst);
+}
+
+fn randomize_layout() -> bool {
+    RANDOMIZE_LAYOUT.load(Ordering::SeqCst)
 }
 
 impl Worker {
@@ -254,6 +294,10 @@ pub struct Runner<'a> {
     finished_at: Option<(Instant, u64)>,
     /// What each plugin's sandboxed worker said it enforces.
     sandboxes: HashMap<usize, String>,
+    /// The system's task count when the current job started.
+    tasks_at_start: Option<u64>,
+    /// The machine before and after the last job that finished in its worker.
+    noise: Option<(crate::noise::Probe, crate::noise::Probe)>,
 }
 
 impl<'a> Runner<'a> {
@@ -296,6 +340,8 @@ impl<'a> Runner<'a> {
             work_dir,
             finished_at: None,
             sandboxes: HashMap::new(),
+            tasks_at_start: None,
+            noise: None,
             options,
         })
     }
@@ -470,6 +516,7 @@ impl<'a> Runner<'a> {
                 warmup: self.options.tess_warmup,
                 samples: self.options.tess_samples.max(1),
                 budget_ms: self.options.tess_budget_ms,
+                target_ci: self.options.tess_target_ci,
                 return_meshes: measure_error,
             }),
         };
@@ -491,6 +538,8 @@ impl<'a> Runner<'a> {
         }
         let mut stage = None;
         let mut forks = ForkWatch::new();
+        self.tasks_at_start = crate::process::system_tasks();
+        let noise_before = crate::noise::probe(Some(pid));
         let result = loop {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
@@ -538,6 +587,7 @@ impl<'a> Runner<'a> {
             match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
+                    self.noise = Some((noise_before, crate::noise::probe(Some(pid))));
                     if let Some(w) = self.workers.get(&job.plugin) {
                         self.finished_at = w.group.cpu_ns().map(|cpu| (Instant::now(), cpu));
                     }
@@ -631,7 +681,12 @@ impl<'a> Runner<'a> {
         let Some(w) = self.workers.get(&job.plugin) else {
             return;
         };
-        let strays = w.group.kill_strays();
+        // Counting strays scans /proc: only when the system gained tasks during the job.
+        let grew = match (self.tasks_at_start, crate::process::system_tasks()) {
+            (Some(before), Some(now)) => now > before,
+            _ => true,
+        };
+        let strays = if grew { w.group.kill_strays() } else { 0 };
         if strays > 0 {
             row.device.insert(
                 "left_processes".into(),
@@ -649,6 +704,10 @@ impl<'a> Runner<'a> {
         let Some((at, cpu)) = finished else {
             return;
         };
+        // A busy thread skews timings: only jobs that time something are watched for one.
+        if row.wet.is_none() && row.tessellate.is_none() {
+            return;
+        }
         if let Some(share) = crate::process::busy_after_job(&w.group, at, cpu) {
             let w = self.workers.remove(&job.plugin).expect("worker present");
             w.kill();
@@ -666,8 +725,9 @@ impl<'a> Runner<'a> {
     }
 
     /// The last frame of a finished render job against the reference.
-    fn accuracy(&mut self, job: &Job, row: &Row) -> Option<crate::analyze::image::ImageDiff> {
+    fn accuracy(&mut self, job: &Job, row: &mut Row) -> Option<crate::analyze::image::ImageDiff> {
         let out = crate::imagefile::read(&self.options.run_dir.join(row.image.as_ref()?)).ok()?;
+        row.frame_hash = Some(frame_hash(&out.data));
         let entry = &self.scenes[job.scene];
         let reference = self
             .references
@@ -714,6 +774,23 @@ impl<'a> Runner<'a> {
                 job: job.label.job,
                 title: format!("{} / {}", job.label.plugin, job.label.scene),
             });
+            let reused = job
+                .same_as
+                .and_then(|id| rows.iter().find(|r| r.label.job == id && r.is_ok()))
+                .map(|r| {
+                    let mut row = r.clone();
+                    row.label = job.label.clone();
+                    row.device.insert(
+                        "measured_as".into(),
+                        format!("job {} ({} suite)", r.label.job, r.label.suite),
+                    );
+                    row
+                });
+            if let Some(row) = reused {
+                reporter.event(&Event::JobFinished { row: &row });
+                rows.push(row);
+                continue;
+            }
             let mut row = match &job.settled {
                 Some(status) => Row::failed(job.label.clone(), status, None),
                 None => match self.execute(job) {
@@ -726,7 +803,7 @@ impl<'a> Runner<'a> {
                         });
                         let mut row = Row::measured(job.label.clone(), samples, image);
                         if self.options.accuracy {
-                            row.accuracy = self.accuracy(job, &row);
+                            row.accuracy = self.accuracy(job, &mut row);
                         }
                         row
                     }
@@ -765,6 +842,11 @@ impl<'a> Runner<'a> {
                 },
             };
             if job.settled.is_none() {
+                if let Some((before, after)) = self.noise.take() {
+                    let (interference, why) = crate::noise::judge(&before, &after, &row.frames_ns);
+                    row.interference = Some(interference);
+                    row.noisy = why;
+                }
                 self.audit(job, &mut row, reporter);
             }
             if let Ok(s) = &self.scenes[job.scene].loaded {

@@ -115,8 +115,23 @@ pub fn monitor(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()
     Ok(())
 }
 
+/// Keeps freed memory in the worker (glibc): no trimming of the heap's top, and blocks up to
+/// 32 MiB from the heap rather than fresh mappings. Otherwise a plugin that frees its output
+/// between calls hands the pages back and faults them in again on the next call, and at 100k
+/// primitives timings spread 3-10x with the allocator's whims instead of the plugin's work.
+/// The cold frame still pays the first touch.
+fn steady_heap() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: mallopt takes two integers and has no other preconditions.
+    unsafe {
+        libc::mallopt(libc::M_TRIM_THRESHOLD, i32::MAX);
+        libc::mallopt(libc::M_MMAP_THRESHOLD, 32 << 20);
+    }
+}
+
 /// Entry point of `host worker`.
 pub fn run(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
+    steady_heap();
     let mut channel = Channel(BufWriter::new(take_protocol_channel()?));
     let sandbox = match confine(policy) {
         Ok(s) => s,
@@ -263,8 +278,15 @@ pub fn render_job(
     let mut dry_ns = Vec::with_capacity(n.dry);
     let mut prepare_ns = Vec::with_capacity(n.dry);
     stage(Stage::Prepare);
+    // Floors before the budget may stop a series: 3 dry and 5 wet samples, or 1 and 3 for a
+    // renderer whose cold frame alone took a tenth of the budget (seconds per frame on a
+    // software adapter); the row then says `capped (time)`.
+    let slow = n.budget_ms > 0 && cold_render_ns / 1_000_000 > n.budget_ms / 10;
+    let (min_dry, min_wet) = if slow { (1, 3) } else { (3, 5) };
+    let mut dry_end = Stop::Count;
     for i in 0..n.dry {
-        if i >= 3 && over(3) {
+        if let Some(end) = should_stop(&dry_ns, min_dry, n.target_ci, over(3)) {
+            dry_end = end;
             break;
         }
         trace::mark(&format!("{plugin}/{scene_name}/dry sample {i}"));
@@ -282,25 +304,45 @@ pub fn render_job(
         prepare_ns.push((t1 - t0).as_nanos() as u64);
         dry_ns.push((t2 - t0).as_nanos() as u64);
     }
+    if n.target_ci == 0.0 && dry_ns.len() == n.dry {
+        dry_end = Stop::Fixed;
+    }
     stage(Stage::Render);
-    for _ in 0..n.warmup {
+    // Warm-up frames, timed to choose the batch: sub-millisecond frames are timed in batches
+    // of k so that each sample lasts at least BATCH_NS.
+    // Then, with adaptive sampling, more until the frame time is stationary (a software
+    // adapter compiles and caches for a while): at most 30 frames or a quarter of the budget.
+    let mut warm_ns = Vec::with_capacity(n.warmup);
+    while warm_ns.len() < n.warmup
+        || (n.target_ci > 0.0 && warm_ns.len() < 30 && !stationary(&warm_ns) && !over(4))
+    {
         if over(2) {
             break;
         }
         let _g = span("render (warm-up)");
+        let t = Instant::now();
         check(Stage::Render, r.render())?;
+        warm_ns.push(nanos(t));
     }
+    let batch = batch_for(&warm_ns);
     let mut wet_ns = Vec::with_capacity(n.wet);
+    let mut wet_end = Stop::Count;
     for i in 0..n.wet {
-        if i >= 5 && over(1) {
+        if let Some(end) = should_stop(&wet_ns, min_wet, n.target_ci, over(1)) {
+            wet_end = end;
             break;
         }
         trace::mark(&format!("{plugin}/{scene_name}/wet sample {i}"));
         let g = span("render");
         let t = Instant::now();
-        check(Stage::Render, r.render())?;
-        wet_ns.push(nanos(t));
+        for _ in 0..batch {
+            check(Stage::Render, r.render())?;
+        }
+        wet_ns.push(nanos(t) / batch as u64);
         drop(g);
+    }
+    if n.target_ci == 0.0 && wet_ns.len() == n.wet {
+        wet_end = Stop::Fixed;
     }
     stage(Stage::Readback);
     let mut readback_ns = Vec::with_capacity(n.readback);
@@ -357,7 +399,81 @@ pub fn render_job(
         device: device.into_iter().collect(),
         premultiplied: pixels.premultiplied,
         image,
+        batch,
+        dry_end: dry_end.to_string(),
+        wet_end: wet_end.to_string(),
     })
+}
+
+/// Whether the last warm-up frames have settled: the median of the last three within 10% of
+/// the three before.
+fn stationary(warm_ns: &[u64]) -> bool {
+    if warm_ns.len() < 6 {
+        return false;
+    }
+    let median3 = |s: &[u64]| {
+        let mut v = s.to_vec();
+        v.sort_unstable();
+        v[1] as f64
+    };
+    let n = warm_ns.len();
+    let (prev, last) = (median3(&warm_ns[n - 6..n - 3]), median3(&warm_ns[n - 3..]));
+    prev > 0.0 && (last / prev - 1.0).abs() <= 0.10
+}
+
+/// A wet sample lasts at least this long (frames are batched to reach it).
+const BATCH_NS: u64 = 2_000_000;
+
+/// Frames per wet sample: 1 unless a frame takes under a millisecond (the median warm-up
+/// frame), then enough for [`BATCH_NS`], at most 1000.
+fn batch_for(warm_ns: &[u64]) -> u32 {
+    if warm_ns.is_empty() {
+        return 1;
+    }
+    let mut v = warm_ns.to_vec();
+    v.sort_unstable();
+    let median = v[v.len() / 2].max(1);
+    if median >= 1_000_000 {
+        1
+    } else {
+        BATCH_NS.div_ceil(median).clamp(1, 1000) as u32
+    }
+}
+
+/// Why a series stopped.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stop {
+    /// Its median's confidence interval reached the target width.
+    Converged,
+    /// The job's time budget ran out first.
+    Time,
+    /// It took the most samples allowed.
+    Count,
+    /// Fixed counts: exactly the samples asked for.
+    Fixed,
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Stop::Converged => "converged",
+            Stop::Time => "capped (time)",
+            Stop::Count => "capped (count)",
+            Stop::Fixed => "fixed",
+        })
+    }
+}
+
+/// Whether a series with `samples` so far stops: never below `min` samples; then when its
+/// median's 95% interval is within `target` of the median (adaptive), or the budget is out.
+fn should_stop(samples: &[u64], min: usize, target: f64, over_budget: bool) -> Option<Stop> {
+    if samples.len() < min {
+        return None;
+    }
+    if target > 0.0 && crate::analyze::median_ci_width(samples).is_some_and(|w| w <= target) {
+        return Some(Stop::Converged);
+    }
+    over_budget.then_some(Stop::Time)
 }
 
 /// Measures one tessellation job: the first call, then `samples` timed calls.
@@ -387,26 +503,39 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     let mut last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
     let cold_ns = nanos(t);
     drop(g);
+    let mut warm_ns = Vec::with_capacity(job.warmup);
     for _ in 0..job.warmup {
         if started.elapsed() > budget / 4 {
             break;
         }
         let _g = span("tessellate (warm-up)");
+        let t = Instant::now();
         last = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
+        warm_ns.push(nanos(t));
     }
+    // Sub-millisecond calls are timed in batches, as render frames are; the outputs of a
+    // batch are freed after its clock stops.
+    let batch = batch_for(&warm_ns) as usize;
     let mut times_ns = Vec::with_capacity(job.samples);
     let sample_mark = format!("{}/{}/sample", job.plugin, scene.file_name);
+    let mut outputs = Vec::with_capacity(batch);
     for i in 0..job.samples {
-        if i >= 3 && started.elapsed() > budget {
+        if should_stop(&times_ns, 5, job.target_ci, started.elapsed() > budget).is_some() {
             break;
         }
         trace::mark(&format!("{sample_mark} {i}"));
         let _g = span("tessellate");
+        // The previous output is freed before the call, as a caller reusing its buffers would.
+        drop(std::mem::take(&mut last.meshes));
+        outputs.clear();
         let t = Instant::now();
-        let out = check(Stage::Tessellate, tess.tessellate(&scene, knobs))?;
-        times_ns.push(nanos(t));
-        last = out;
+        for _ in 0..batch {
+            outputs.push(check(Stage::Tessellate, tess.tessellate(&scene, knobs))?);
+        }
+        times_ns.push(nanos(t) / batch as u64);
+        last = outputs.pop().expect("a batch has one call or more");
     }
+    drop(outputs);
     let mut vertices = 0;
     let mut triangles = 0;
     for m in last.meshes.iter() {

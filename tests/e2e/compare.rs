@@ -54,7 +54,14 @@ fn scale(v: &mut serde_json::Value, f: f64) {
 }
 
 fn compare(old: &Path, new: &Path, extra: &[&str]) -> (Option<i32>, String) {
-    let mut args = vec!["compare", old.to_str().unwrap(), new.to_str().unwrap()];
+    // The runs are made beside other tests: their rows may be flagged noisy, which would
+    // keep them from being judged; these tests are about the judging.
+    let mut args = vec![
+        "compare",
+        old.to_str().unwrap(),
+        new.to_str().unwrap(),
+        "--judge-noisy",
+    ];
     args.extend_from_slice(extra);
     let r = host(&args, None);
     (r.code(), r.stdout())
@@ -84,7 +91,16 @@ fn a_run_compared_with_itself_has_no_change() {
 #[test]
 fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
     let out = tempfile::tempdir().unwrap();
-    let run = baseline(&out.path().join("a"));
+    let measured = baseline(&out.path().join("a0"));
+    // The baseline's frames of shapes.svg made steady: measured beside other tests, the real
+    // ones can be noisy enough to hide a 30% change, and this test is about the judging.
+    let run = edited(&measured, &out.path().join("a"), |scene, row| {
+        if scene == "shapes.svg" {
+            let steady: Vec<u64> = (0..20).map(|i| 1_000_000 + (i % 5) * 2_000).collect();
+            row["frames_ns"] = serde_json::json!(steady);
+            row["wet"]["median"] = serde_json::json!(1_004_000.0);
+        }
+    });
     let worse = edited(&run, &out.path().join("b"), |scene, row| {
         if scene == "shapes.svg" {
             // Every wet frame 30% slower.

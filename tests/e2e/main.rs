@@ -16,6 +16,7 @@ mod overhead;
 mod pathfinder;
 mod report;
 mod run;
+mod sampling;
 mod sandbox;
 mod stability;
 mod system;

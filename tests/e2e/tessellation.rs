@@ -134,9 +134,19 @@ fn full_tessellation_run_writes_every_file_and_prints_fits() {
         })
         .count();
     assert_eq!(read("tessellation.csv").len(), 2 * assets);
-    // 1, 2, 5, 10, 20, 50, 100, 200 for each of 6 kinds and 2 tessellators.
+    // 1, 2, 5, 10, 20, 50, 100, 200 for each of 6 kinds and 2 tessellators, and the thesis'
+    // grid of triangles, quadratics and cubics, which draws floor(sqrt n)^2: 1, 4, 9, 16,
+    // 49, 100, 196 (1 and 2 both draw one).
     let scaling = read("scaling.csv");
-    assert_eq!(scaling.len(), 2 * 6 * 8);
+    assert_eq!(scaling.len(), 2 * (6 * 8 + 3 * 7));
+    let thesis: Vec<_> = scaling
+        .iter()
+        .filter(|r| r[2].starts_with("thesis-"))
+        .collect();
+    assert_eq!(thesis.len(), 2 * 3 * 7);
+    assert!(thesis
+        .iter()
+        .any(|r| &r[2] == "thesis-quad" && &r[3] == "196"));
     let line_rows: Vec<_> = scaling
         .iter()
         .filter(|r| &r[1] == "libtess2" && &r[2] == "line")

@@ -242,6 +242,8 @@ fn regression_job_budget_stops_sampling_a_slow_renderer_early() {
     let rows = rows(&only_run_dir(out.path()));
     let r = &rows[0];
     assert_eq!(r["status"], "ok", "{r}");
-    assert_eq!(r["dry"]["n"], 3, "{r}");
-    assert_eq!(r["wet"]["n"], 5, "{r}");
+    // Its cold frame alone took over a tenth of the budget: the floors are 1 dry, 3 wet.
+    assert_eq!(r["dry"]["n"], 1, "{r}");
+    assert_eq!(r["wet"]["n"], 3, "{r}");
+    assert_eq!(r["sampling"]["wet"], "capped (time)", "{r}");
 }

@@ -29,6 +29,10 @@ pub enum Verdict {
     Faster,
     /// Within the threshold, or not distinguishable from noise.
     Unchanged,
+    /// One of the two rows was measured under interference (`noisy`): not judged.
+    Noisy,
+    /// One of the two rows timed a wrong picture: not judged.
+    WrongImage,
 }
 
 impl Verdict {
@@ -38,6 +42,8 @@ impl Verdict {
             Verdict::Slower => "slower",
             Verdict::Faster => "faster",
             Verdict::Unchanged => "unchanged",
+            Verdict::Noisy => "noisy",
+            Verdict::WrongImage => "wrong image",
         }
     }
 }
@@ -67,12 +73,9 @@ pub fn median_ratio(old: &[f64], new: &[f64], resamples: usize, seed: u64) -> Op
     let (mut a, mut b) = (vec![0.0; old.len()], vec![0.0; new.len()]);
     let mut ratios = Vec::with_capacity(resamples);
     for _ in 0..resamples {
-        for slot in a.iter_mut() {
-            *slot = old_s[rng.below(old_s.len())];
-        }
-        for slot in b.iter_mut() {
-            *slot = new_s[rng.below(new_s.len())];
-        }
+        // Blocks of consecutive frames (the series are in time order), see block_resample.
+        crate::analyze::block_resample(old, &mut rng, &mut a);
+        crate::analyze::block_resample(new, &mut rng, &mut b);
         a.sort_by(f64::total_cmp);
         b.sort_by(f64::total_cmp);
         let m = median(&a);
@@ -141,13 +144,17 @@ mod tests {
 
     #[test]
     fn noise_alone_is_not_a_change() {
-        // Two draws of the same distribution, over many seeds: never a verdict at 5%.
-        for seed in 0..50 {
-            let a = noisy(10.0, 0.2, 50, seed);
-            let b = noisy(10.0, 0.2, 50, seed + 1000);
-            let c = median_ratio(&a, &b, 1000, seed).unwrap();
-            assert_eq!(verdict(&c, 0.05), Verdict::Unchanged, "seed {seed}: {c:?}");
-        }
+        // Two draws of the same distribution, over many seeds: a verdict at 5% is a false
+        // alarm, and a 95% interval allows one in twenty to miss; at most 2 of 50 may.
+        let alarms: Vec<u64> = (0..50)
+            .filter(|&seed| {
+                let a = noisy(10.0, 0.2, 50, seed);
+                let b = noisy(10.0, 0.2, 50, seed + 1000);
+                let c = median_ratio(&a, &b, 1000, seed).unwrap();
+                verdict(&c, 0.05) != Verdict::Unchanged
+            })
+            .collect();
+        assert!(alarms.len() <= 2, "false alarms at seeds {alarms:?}");
     }
 
     #[test]

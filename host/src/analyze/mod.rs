@@ -34,6 +34,55 @@ pub struct Estimate {
     pub outliers: usize,
 }
 
+/// The width of the distribution-free 95% confidence interval of the median (order
+/// statistics at n/2 -+ 0.98 sqrt(n)) relative to the median; `None` below 8 samples or for a
+/// zero median. Cheap enough to evaluate after every sample.
+pub fn median_ci_width(samples: &[u64]) -> Option<f64> {
+    let n = samples.len();
+    if n < 8 {
+        return None;
+    }
+    let mut v = samples.to_vec();
+    v.sort_unstable();
+    let half = 0.98 * (n as f64).sqrt();
+    let lo = ((n as f64 / 2.0 - half).floor().max(0.0)) as usize;
+    let hi = (((n as f64 / 2.0 + half).ceil()) as usize).min(n - 1);
+    let median = v[n / 2] as f64;
+    (median > 0.0).then(|| (v[hi] - v[lo]) as f64 / median)
+}
+
+/// `f` over `items` on one thread per core, results in order: for work that is not timed
+/// (loading scenes, comparing images), never around a measurement.
+pub fn par_map<T: Sync, U: Send>(items: &[T], f: impl Fn(&T) -> U + Sync) -> Vec<U> {
+    let threads = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1)
+        .min(items.len().max(1));
+    if threads <= 1 {
+        return items.iter().map(f).collect();
+    }
+    let f = &f;
+    let mut parts: Vec<Vec<(usize, U)>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|k| {
+                scope.spawn(move || {
+                    (k..items.len())
+                        .step_by(threads)
+                        .map(|i| (i, f(&items[i])))
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().expect("a par_map thread panicked"))
+            .collect()
+    });
+    let mut out: Vec<(usize, U)> = parts.drain(..).flatten().collect();
+    out.sort_by_key(|p| p.0);
+    out.into_iter().map(|p| p.1).collect()
+}
+
 /// Number of bootstrap resamples for the median's confidence interval.
 pub const BOOTSTRAP_RESAMPLES: usize = 2000;
 
@@ -92,7 +141,8 @@ pub fn estimate(samples: &[f64]) -> Option<Estimate> {
         .iter()
         .filter(|&&x| x < q1 - 1.5 * iqr || x > q3 + 1.5 * iqr)
         .count();
-    let (median_ci_low, median_ci_high) = bootstrap_median_ci(&sorted, BOOTSTRAP_RESAMPLES, 0x5EED);
+    // The samples in the order taken: the bootstrap resamples blocks of consecutive ones.
+    let (median_ci_low, median_ci_high) = bootstrap_median_ci(samples, BOOTSTRAP_RESAMPLES, 0x5EED);
     Some(Estimate {
         n,
         min: sorted[0],
@@ -117,14 +167,33 @@ pub fn bootstrap_median_ci(samples: &[f64], resamples: usize, seed: u64) -> (f64
     let mut buf = vec![0.0; n];
     let mut medians = Vec::with_capacity(resamples);
     for _ in 0..resamples {
-        for slot in buf.iter_mut() {
-            *slot = samples[rng.below(n)];
-        }
+        block_resample(samples, &mut rng, &mut buf);
         buf.sort_by(f64::total_cmp);
         medians.push(quantile(&buf, 0.5));
     }
     medians.sort_by(f64::total_cmp);
     (quantile(&medians, 0.025), quantile(&medians, 0.975))
+}
+
+/// Fills `out` with a moving-block bootstrap resample of `series` (in time order): runs of
+/// about n^(1/3) consecutive samples from random starts. Samples measured one after another
+/// are not independent (a frequency step, another process, a cache warming up all last
+/// several samples); resampling blocks keeps that, so the interval covers what repeats
+/// rather than what one run's i.i.d. resamples promise.
+pub fn block_resample(series: &[f64], rng: &mut SplitMix64, out: &mut [f64]) {
+    let n = series.len();
+    let block = ((n as f64).cbrt().round() as usize).clamp(1, n);
+    let mut i = 0;
+    while i < out.len() {
+        let start = rng.below(n - block + 1);
+        for k in 0..block {
+            if i == out.len() {
+                break;
+            }
+            out[i] = series[start + k];
+            i += 1;
+        }
+    }
 }
 
 /// Converts premultiplied RGBA8 to straight alpha in place.
