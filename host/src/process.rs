@@ -262,6 +262,32 @@ impl Group {
             .collect()
     }
 
+    /// Whether the group may have strays, cheaply: the leader has children, or the host has
+    /// a child no live group leads (an adopted orphan). Reads `/proc/<pid>/task/*/children`.
+    pub fn may_have_strays(&self) -> bool {
+        let children = |pid: i32| -> Vec<i32> {
+            let Ok(tasks) = std::fs::read_dir(format!("/proc/{pid}/task")) else {
+                return Vec::new();
+            };
+            tasks
+                .flatten()
+                .filter_map(|t| std::fs::read_to_string(t.path().join("children")).ok())
+                .flat_map(|text| {
+                    text.split_whitespace()
+                        .filter_map(|c| c.parse().ok())
+                        .collect::<Vec<i32>>()
+                })
+                .collect()
+        };
+        if !children(self.pid).is_empty() {
+            return true;
+        }
+        let live: HashSet<i32> = live().lock().map(|l| l.clone()).unwrap_or_default();
+        children(std::process::id() as i32)
+            .iter()
+            .any(|c| !live.contains(c))
+    }
+
     /// Kills the strays; returns how many there were.
     pub fn kill_strays(&self) -> usize {
         let strays = self.strays();
@@ -418,27 +444,42 @@ pub fn system_tasks() -> Option<u64> {
         .ok()
 }
 
-/// Whether a worker keeps a core busy while it should be idle: CPU time over a short window
-/// after a job, confirmed over a longer one (thread pools spin briefly before they park).
-/// Returns the share of a core it used, when over half.
-pub fn busy_after_job(group: &Group, since: Instant, cpu_then: u64) -> Option<f64> {
-    let window = |from: Instant, cpu_from: u64, at_least: Duration| -> Option<(f64, u64)> {
-        let elapsed = from.elapsed();
-        if elapsed < at_least {
-            std::thread::sleep(at_least - elapsed);
-        }
-        let cpu = group.cpu_ns()?;
-        let wall = from.elapsed().as_nanos().max(1) as f64;
-        Some((cpu.saturating_sub(cpu_from) as f64 / wall, cpu))
-    };
-    let (share, _) = window(since, cpu_then, Duration::from_millis(3))?;
-    if share < 0.5 {
+/// Whether a worker keeps a core busy while it should be idle. First, cheaply: is any of its
+/// threads running or runnable (`R` in `/proc/<pid>/task/*/stat`)? An idle worker's threads
+/// all sleep, and a spinning thread is runnable even while a loaded machine has not given it
+/// a core. Then confirmed over 200 ms: a thread still runnable and at least [`BUSY_SHARE`] of a
+/// core used (thread pools spin briefly before they park). Returns the share of a core used.
+pub fn busy_after_job(group: &Group) -> Option<f64> {
+    if !group.has_runnable_thread() {
         return None;
     }
     let start = Instant::now();
     let cpu = group.cpu_ns()?;
-    let (share, _) = window(start, cpu, Duration::from_millis(100))?;
-    (share >= 0.5).then_some(share)
+    std::thread::sleep(Duration::from_millis(200));
+    let used = group.cpu_ns()?.saturating_sub(cpu) as f64;
+    let share = used / start.elapsed().as_nanos().max(1) as f64;
+    (share >= BUSY_SHARE && group.has_runnable_thread()).then_some(share)
+}
+
+/// Share of a core an idle worker may use after a job before it counts as left running.
+pub const BUSY_SHARE: f64 = 0.1;
+
+impl Group {
+    /// Whether a thread of the leader is running or runnable.
+    pub fn has_runnable_thread(&self) -> bool {
+        let Ok(tasks) = std::fs::read_dir(format!("/proc/{}/task", self.pid)) else {
+            return false;
+        };
+        tasks.flatten().any(|t| {
+            std::fs::read_to_string(t.path().join("stat"))
+                .ok()
+                .and_then(|s| {
+                    s.rsplit_once(')')
+                        .map(|(_, rest)| rest.trim_start().starts_with('R'))
+                })
+                .unwrap_or(false)
+        })
+    }
 }
 
 /// A signal's name, or its number.

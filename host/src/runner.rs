@@ -290,12 +290,10 @@ pub struct Runner<'a> {
     last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize, Vec<String>)>,
     /// Workers' temp dirs (sandboxed workers write nowhere else).
     work_dir: tempfile::TempDir,
-    /// When the last job's worker answered, and its CPU time then.
-    finished_at: Option<(Instant, u64)>,
+    /// Whether the last job's worker answered (it is then checked for busy threads).
+    finished: bool,
     /// What each plugin's sandboxed worker said it enforces.
     sandboxes: HashMap<usize, String>,
-    /// The system's task count when the current job started.
-    tasks_at_start: Option<u64>,
     /// The machine before and after the last job that finished in its worker.
     noise: Option<(crate::noise::Probe, crate::noise::Probe)>,
 }
@@ -338,9 +336,8 @@ impl<'a> Runner<'a> {
             monitors: monitors.filter(|m| !m.is_empty()),
             last_monitor: None,
             work_dir,
-            finished_at: None,
+            finished: false,
             sandboxes: HashMap::new(),
-            tasks_at_start: None,
             noise: None,
             options,
         })
@@ -538,7 +535,6 @@ impl<'a> Runner<'a> {
         }
         let mut stage = None;
         let mut forks = ForkWatch::new();
-        self.tasks_at_start = crate::process::system_tasks();
         let noise_before = crate::noise::probe(Some(pid));
         let result = loop {
             if self.options.interrupt.load(Ordering::SeqCst) {
@@ -588,9 +584,7 @@ impl<'a> Runner<'a> {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
                     self.noise = Some((noise_before, crate::noise::probe(Some(pid))));
-                    if let Some(w) = self.workers.get(&job.plugin) {
-                        self.finished_at = w.group.cpu_ns().map(|cpu| (Instant::now(), cpu));
-                    }
+                    self.finished = true;
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
                 Ok(Line::Reply(_)) | Err(RecvTimeoutError::Timeout) => {}
@@ -670,7 +664,7 @@ impl<'a> Runner<'a> {
     /// worker that keeps a core busy (a thread left spinning) is restarted and the row says
     /// so; the row records the sandbox the worker ran in.
     fn audit(&mut self, job: &Job, row: &mut Row, reporter: &mut dyn Reporter) {
-        let finished = self.finished_at.take();
+        let finished = std::mem::take(&mut self.finished);
         let sandbox = match &self.options.sandbox {
             crate::sandbox::Setting::On(_) => self.sandboxes.get(&job.plugin).cloned(),
             other => Some(other.short().to_string()),
@@ -681,12 +675,13 @@ impl<'a> Runner<'a> {
         let Some(w) = self.workers.get(&job.plugin) else {
             return;
         };
-        // Counting strays scans /proc: only when the system gained tasks during the job.
-        let grew = match (self.tasks_at_start, crate::process::system_tasks()) {
-            (Some(before), Some(now)) => now > before,
-            _ => true,
+        // Counting strays scans /proc: only when the worker has children or the host adopted
+        // an orphan (two small reads).
+        let strays = if w.group.may_have_strays() {
+            w.group.kill_strays()
+        } else {
+            0
         };
-        let strays = if grew { w.group.kill_strays() } else { 0 };
         if strays > 0 {
             row.device.insert(
                 "left_processes".into(),
@@ -701,14 +696,14 @@ impl<'a> Runner<'a> {
                 ),
             });
         }
-        let Some((at, cpu)) = finished else {
+        if !finished {
             return;
-        };
+        }
         // A busy thread skews timings: only jobs that time something are watched for one.
         if row.wet.is_none() && row.tessellate.is_none() {
             return;
         }
-        if let Some(share) = crate::process::busy_after_job(&w.group, at, cpu) {
+        if let Some(share) = crate::process::busy_after_job(&w.group) {
             let w = self.workers.remove(&job.plugin).expect("worker present");
             w.kill();
             let status = Status::LeftRunning(format!(

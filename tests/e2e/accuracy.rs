@@ -1,6 +1,6 @@
 //! Accuracy: references for every render row, the accuracy-cost sweep, and conformance.
 
-use crate::support::{host, only_run_dir, root, rows, scene_dir};
+use crate::support::{host, only_run_dir, rows, scene_dir};
 
 #[test]
 fn render_rows_carry_error_against_a_supersampled_reference() {
@@ -91,29 +91,13 @@ fn sweep_prints_the_accuracy_cost_table_with_a_pareto_front() {
 
 #[test]
 fn conformance_resvg_through_the_host_equals_resvg_direct() {
-    let corpus = root().join("../shared/corpus/resvg");
-    let out = tempfile::tempdir().unwrap();
-    let stdout = host(
-        &[
-            "conformance",
-            "--plugin",
-            "resvg",
-            "--corpus",
-            corpus.to_str().unwrap(),
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
+    let run = crate::support::conformance("resvg", &[]);
+    let (stdout, recs, dir) = (&run.stdout, &run.recs, &run.dir);
     let line = stdout
         .lines()
         .find(|l| l.starts_with("resvg strict passes:"))
         .unwrap_or_else(|| panic!("{stdout}"));
     assert!(line.ends_with("the host changes nothing"), "{line}");
-    let dir = only_run_dir(out.path());
-    let mut r = csv::Reader::from_path(dir.join("conformance.csv")).unwrap();
-    let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     let strict = recs.iter().filter(|x| &x[3] == "strict").count();
     assert!(
         strict as f64 >= 0.95 * recs.len() as f64,
@@ -125,26 +109,8 @@ fn conformance_resvg_through_the_host_equals_resvg_direct() {
 
 #[test]
 fn conformance_counts_unsupported_apart_from_failed() {
-    let corpus = root().join("../shared/corpus/resvg");
-    let out = tempfile::tempdir().unwrap();
-    host(
-        &[
-            "conformance",
-            "--plugin",
-            "wgpu-tess",
-            "--corpus",
-            corpus.to_str().unwrap(),
-            "--filter",
-            "filters/feFlood",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    )
-    .ok();
-    let dir = only_run_dir(out.path());
-    let mut r = csv::Reader::from_path(dir.join("conformance.csv")).unwrap();
-    let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let run = crate::support::conformance("wgpu-tess", &["--filter", "filters/feFlood"]);
+    let recs = &run.recs;
     assert!(!recs.is_empty());
     if recs.iter().all(|x| x[4].contains("no GPU adapter")) {
         eprintln!("skipped: no GPU adapter here");

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use crate::support::{host, host_bin, only_run_dir, plugin_file, root, rows};
 
-const SQUARE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10" fill="teal"/></svg>"#;
+use crate::support::SQUARE;
 
 /// Each fault scene of the faulty fixture and the status (prefix) it must produce.
 const MATRIX: &[(&str, &str)] = &[

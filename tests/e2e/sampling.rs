@@ -1,7 +1,7 @@
 //! Measurement you can trust: adaptive sampling, noise flags, no double measurement, untimed
 //! suites on every core.
 
-use crate::support::{host, only_run_dir, root, rows};
+use crate::support::{host, only_run_dir, rows};
 
 fn run(extra: &[&str], out: &std::path::Path) -> Vec<serde_json::Value> {
     let mut args = vec!["run", "--plugin", "resvg", "--suite", "render"];
@@ -152,34 +152,13 @@ fn the_sweeps_default_point_is_the_render_row_measured_once() {
 
 #[test]
 fn conformance_on_every_core_gives_the_same_verdicts() {
-    let corpus = root().join("../shared/corpus/resvg");
     let verdicts = |jobs: &str| -> Vec<String> {
-        let out = tempfile::tempdir().unwrap();
-        host(
-            &[
-                "conformance",
-                "--plugin",
-                "resvg",
-                "--corpus",
-                corpus.to_str().unwrap(),
-                "--filter",
-                "structure/style",
-                "--jobs",
-                jobs,
-                "--out",
-                out.path().to_str().unwrap(),
-            ],
-            None,
-        )
-        .ok();
-        let dir = only_run_dir(out.path());
-        let mut r = csv::Reader::from_path(dir.join("conformance.csv")).unwrap();
-        let mut v: Vec<String> = r
-            .records()
-            .map(|x| {
-                let x = x.unwrap();
-                format!("{} {} {}", &x[0], &x[1], &x[3])
-            })
+        let run =
+            crate::support::conformance("resvg", &["--filter", "structure/style", "--jobs", jobs]);
+        let mut v: Vec<String> = run
+            .recs
+            .iter()
+            .map(|x| format!("{} {} {}", &x[0], &x[1], &x[3]))
             .collect();
         v.sort();
         v

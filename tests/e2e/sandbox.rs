@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::support::{c_plugin, host_with, only_run_dir, plugin_file, rows};
 
-const SQUARE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10" fill="teal"/></svg>"#;
+use crate::support::SQUARE;
 
 /// Hostile faults of the faulty fixture and the status (prefix) each must produce.
 const HOSTILE: &[(&str, &str)] = &[
@@ -124,7 +124,7 @@ fn hostile_plugins_get_their_status_and_leave_nothing_running() {
     assert!(
         leave["device"]["left_processes"]
             .as_str()
-            .is_some_and(|s| s.ends_with("(killed after the job)")),
+            .is_some_and(|s| s == "1 (killed after the job)"),
         "{leave}"
     );
     assert!(
@@ -253,7 +253,8 @@ fn ctrl_c_takes_down_what_a_plugin_forked_even_outside_its_group() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until the plugin has forked a few children, then interrupt.
+    // Wait until the plugin has forked (a worker and its child share the worker's command
+    // line), then interrupt.
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(30);
     let workers = || {
         crate::support::leftovers(&tag)
@@ -261,7 +262,7 @@ fn ctrl_c_takes_down_what_a_plugin_forked_even_outside_its_group() {
             .filter(|l| l.contains(" worker ") && !l.contains("--probe"))
             .count()
     };
-    while workers() < 5 {
+    while workers() < 2 {
         assert!(
             std::time::Instant::now() < deadline,
             "the plugin never forked"

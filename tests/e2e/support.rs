@@ -307,3 +307,40 @@ pub fn c_plugin(defines: &[&str]) -> PathBuf {
         defines,
     )
 }
+
+/// A 20 x 20 scene with one teal square (the fault fixtures choose their fault by file name).
+pub const SQUARE: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10" fill="teal"/></svg>"#;
+
+/// What [`conformance`] ran: stdout, the records of `conformance.csv`, the run folder (kept
+/// while this lives).
+pub struct Conformance {
+    pub stdout: String,
+    pub recs: Vec<csv::StringRecord>,
+    pub dir: PathBuf,
+    _out: tempfile::TempDir,
+}
+
+/// `host conformance --plugin PLUGIN --corpus <shared resvg suite> EXTRA...`.
+pub fn conformance(plugin: &str, extra: &[&str]) -> Conformance {
+    let corpus = root().join("../shared/corpus/resvg");
+    let out = tempfile::tempdir().unwrap();
+    let mut args = vec![
+        "conformance",
+        "--plugin",
+        plugin,
+        "--corpus",
+        corpus.to_str().unwrap(),
+        "--out",
+        out.path().to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let stdout = host(&args, None).ok();
+    let dir = only_run_dir(out.path());
+    let mut r = csv::Reader::from_path(dir.join("conformance.csv")).unwrap();
+    Conformance {
+        stdout,
+        recs: r.records().map(Result::unwrap).collect(),
+        dir,
+        _out: out,
+    }
+}
