@@ -140,6 +140,167 @@ fn tiger_or(scene: &Option<PathBuf>) -> Result<PathBuf> {
     }
 }
 
+/// The host's own cost, measured beside a run's results.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HostCost {
+    /// The null plugin's wet frame (ns): an ABI call (frames are timed in batches, so the
+    /// clock reads are divided out).
+    pub null_frame_ns: f64,
+    /// One null-plugin job through a worker already started (ms): request, scene, reply,
+    /// the row's checks.
+    pub job_round_trip_ms: f64,
+    /// resvg's wet-frame median through a worker over the same in this process, on
+    /// `scene`, median of 3 alternating rounds (`None` without resvg or the scene).
+    pub resvg_worker_ratio: Option<f64>,
+    /// The scene of that ratio.
+    pub scene: Option<String>,
+}
+
+impl HostCost {
+    /// One line for the terminal.
+    pub fn line(&self) -> String {
+        let mut l = format!(
+            "host cost in this run: null plugin {:.1} ns per frame (an ABI call), {:.2} ms per job round trip through a worker",
+            self.null_frame_ns, self.job_round_trip_ms
+        );
+        if let (Some(r), Some(s)) = (self.resvg_worker_ratio, &self.scene) {
+            l += &format!(", resvg worker / in-process {r:.3} on {s}");
+        }
+        l
+    }
+}
+
+/// Records when each job started and finished.
+struct Clock(Vec<(Option<Instant>, Option<Instant>)>);
+
+impl Reporter for Clock {
+    fn event(&mut self, e: &Event<'_>) {
+        match e {
+            Event::JobStarted { .. } => self.0.push((Some(Instant::now()), None)),
+            Event::JobFinished { .. } => {
+                if let Some(last) = self.0.last_mut() {
+                    last.1 = Some(Instant::now());
+                }
+            }
+            _ => {}
+        }
+    }
+}
+
+/// Measures [`HostCost`] with the null fixture (required) and resvg on the thesis' tiger
+/// (when both are there): a few seconds.
+pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
+    let null_path = null_plugin_path(&None)?;
+    let null = load::load(&crate::discover::PluginCandidate {
+        path: std::fs::canonicalize(&null_path)?,
+        origin: crate::discover::Origin::Explicit,
+    })
+    .with_context(|| format!("cannot load {}", null_path.display()))?;
+    let tiger = tiger_or(&None).ok();
+    let scene_path = match &tiger {
+        Some(t) => t.clone(),
+        None => workspace_root()
+            .map(|r| r.join("assets/shapes.svg"))
+            .context("no scene to measure on")?,
+    };
+    let name = scene_path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let options = SceneOptions {
+        system_fonts: true,
+        ..SceneOptions::default()
+    };
+    let scenes = plan::load_scenes(&[(name.clone(), scene_path.clone())], &options);
+    let fixed = |wet: usize| SampleCounts {
+        dry: 1,
+        warmup: 5,
+        wet,
+        readback: 1,
+        budget_ms: 0,
+        target_ci: 0.0,
+    };
+    let (null_frame_ns, _) = worker_round(&null, &scenes, 256, fixed(200), true)?;
+    // Two null jobs in one runner: the second's wall time is the round trip of a job.
+    let twice = plan::load_scenes(
+        &[
+            (name.clone(), scene_path.clone()),
+            (name.clone(), scene_path.clone()),
+        ],
+        &options,
+    );
+    let plugins = std::slice::from_ref(&null);
+    let jobs = plan::plan_render(
+        plugins,
+        &twice,
+        &PlanOptions {
+            size: 64,
+            knobs: vec![],
+        },
+    )?;
+    let dir = tempfile::tempdir()?;
+    let run_options = RunOptions {
+        samples: SampleCounts {
+            dry: 0,
+            warmup: 0,
+            wet: 1,
+            readback: 1,
+            budget_ms: 0,
+            target_ci: 0.0,
+        },
+        timeout: std::time::Duration::from_secs(60),
+        init: Default::default(),
+        run_dir: dir.path().to_path_buf(),
+        save_images: false,
+        accuracy: false,
+        scene_options: options.clone(),
+        tess_samples: 0,
+        tess_warmup: 0,
+        tess_budget_ms: 0,
+        tess_target_ci: 0.0,
+        monitors: vec![],
+        memory_limit: None,
+        interrupt: Default::default(),
+        sandbox: crate::sandbox::Setting::for_scenes(&twice, &options),
+    };
+    let mut clock = Clock(Vec::new());
+    Runner::new(plugins, &twice, run_options)?.run(&jobs, vec![], &mut clock);
+    let job_round_trip_ms = match clock.0.get(1) {
+        Some((Some(a), Some(b))) => b.duration_since(*a).as_secs_f64() * 1e3,
+        _ => bail!("the null plugin's jobs did not finish"),
+    };
+    let resvg = reg
+        .select(&["resvg".to_string()], Role::Renderer)
+        .ok()
+        .map(|mut v| v.remove(0));
+    let resvg_worker_ratio = match (&resvg, &tiger) {
+        (Some(resvg), Some(_)) => {
+            let loaded = scenes[0]
+                .loaded
+                .as_ref()
+                .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
+            let (w, h) = scene::output_size(&loaded.scene, 512);
+            let svg = std::fs::read(&scene_path)?;
+            let base = scene_path.parent().map(PathBuf::from).unwrap_or_default();
+            let mut ratios = Vec::new();
+            for _ in 0..3 {
+                let d = direct_round(&svg, &base, w, h, 5, 30)?;
+                let (wk, _) = worker_round(resvg, &scenes, 512, fixed(30), true)?;
+                ratios.push(wk / d);
+            }
+            ratios.sort_by(f64::total_cmp);
+            Some(ratios[1])
+        }
+        _ => None,
+    };
+    Ok(HostCost {
+        null_frame_ns,
+        job_round_trip_ms,
+        scene: resvg_worker_ratio.map(|_| name),
+        resvg_worker_ratio,
+    })
+}
+
 /// Runs the benchmark and prints the table.
 pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
     let scene_path = tiger_or(&args.scene)?;

@@ -244,7 +244,7 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
             "--job-budget",
             "5",
         ])
-        .args(["--tess-samples", "2"])
+        .args(["--tess-samples", "2", "--no-host-cost"])
         .arg("--out")
         .arg(out.path())
         .stdout(std::process::Stdio::null());

@@ -264,6 +264,10 @@ pub struct RunArgs {
     /// Milliseconds after which a tessellation job stops sampling (it takes at least 5).
     #[arg(long, default_value_t = 600)]
     pub tess_budget_ms: u64,
+    /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
+    /// job's round trip through a worker, resvg in-process vs worker on the tiger).
+    #[arg(long, env = "VGPU_NO_HOST_COST", value_parser = clap::builder::BoolishValueParser::new())]
+    pub no_host_cost: bool,
     /// Do not write each job's last frame to images/.
     #[arg(long)]
     pub no_images: bool,
@@ -819,6 +823,7 @@ fn tool_run_info(
     knobs: &[(String, String)],
 ) -> RunInfo {
     RunInfo {
+        host_cost: None,
         run_id,
         state: "running".into(),
         host_version: crate::HOST_VERSION.into(),
@@ -2035,6 +2040,16 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             p.device = row.device.clone();
         }
     }
+    if !interrupted && !args.no_host_cost {
+        // What the harness itself costs, in this run, on this machine (a few seconds).
+        match crate::bench::host_cost(&reg) {
+            Ok(cost) => {
+                println!("{}", cost.line());
+                info.host_cost = Some(cost);
+            }
+            Err(e) => eprintln!("host: host cost not measured: {e:#}"),
+        }
+    }
     info.state = if interrupted {
         "interrupted"
     } else {
@@ -2221,6 +2236,7 @@ fn new_run_info(
     scenes: &[plan::SceneEntry],
 ) -> Result<RunInfo> {
     Ok(RunInfo {
+        host_cost: None,
         run_id,
         state: "running".into(),
         host_version: crate::HOST_VERSION.into(),

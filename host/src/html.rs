@@ -117,6 +117,9 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
             ),
         ),
     ]);
+    if let Some(cost) = &info.host_cost {
+        let _ = writeln!(h, "<p>{}</p>", esc(&cost.line()));
+    }
 
     h += "<h2>Plugins</h2>\n<table><tr><th>name</th><th>role</th><th>version</th><th>kind</th>\
           <th>input</th><th>device</th><th>file</th></tr>\n";

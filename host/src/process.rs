@@ -450,6 +450,11 @@ pub fn system_tasks() -> Option<u64> {
 /// a core. Then confirmed over 200 ms: a thread still runnable and at least [`BUSY_SHARE`] of a
 /// core used (thread pools spin briefly before they park). Returns the share of a core used.
 pub fn busy_after_job(group: &Group) -> Option<f64> {
+    // Runnable twice, 2 ms apart: a thread that is only finishing its work is not.
+    if !group.has_runnable_thread() {
+        return None;
+    }
+    std::thread::sleep(Duration::from_millis(2));
     if !group.has_runnable_thread() {
         return None;
     }
@@ -465,20 +470,25 @@ pub fn busy_after_job(group: &Group) -> Option<f64> {
 pub const BUSY_SHARE: f64 = 0.1;
 
 impl Group {
-    /// Whether a thread of the leader is running or runnable.
+    /// Whether a thread of the leader other than its main thread (the worker's protocol loop,
+    /// which runs no plugin code between calls) is running or runnable.
     pub fn has_runnable_thread(&self) -> bool {
         let Ok(tasks) = std::fs::read_dir(format!("/proc/{}/task", self.pid)) else {
             return false;
         };
-        tasks.flatten().any(|t| {
-            std::fs::read_to_string(t.path().join("stat"))
-                .ok()
-                .and_then(|s| {
-                    s.rsplit_once(')')
-                        .map(|(_, rest)| rest.trim_start().starts_with('R'))
-                })
-                .unwrap_or(false)
-        })
+        let main = self.pid.to_string();
+        tasks
+            .flatten()
+            .filter(|t| t.file_name().to_str() != Some(main.as_str()))
+            .any(|t| {
+                std::fs::read_to_string(t.path().join("stat"))
+                    .ok()
+                    .and_then(|s| {
+                        s.rsplit_once(')')
+                            .map(|(_, rest)| rest.trim_start().starts_with('R'))
+                    })
+                    .unwrap_or(false)
+            })
     }
 }
 

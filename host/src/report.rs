@@ -93,6 +93,10 @@ pub struct RunInfo {
     pub plugins: Vec<PluginRecord>,
     /// Scenes.
     pub scenes: Vec<SceneRecord>,
+    /// The host's own cost, measured at the end of the run (`host run`; `--no-host-cost`
+    /// skips it).
+    #[serde(default)]
+    pub host_cost: Option<crate::bench::HostCost>,
 }
 
 impl RunInfo {

@@ -11,6 +11,7 @@ fn check(path: &Path, env: Option<(&str, &str)>) -> (Option<i32>, String) {
     let mut cmd = std::process::Command::new(host_bin());
     cmd.current_dir(root())
         .env_remove("VGPU_PLUGIN_PATH")
+        .env("VGPU_NO_HOST_COST", "1")
         .args(["check-plugin", path.to_str().unwrap(), "--timeout", "10"]);
     if let Some((k, v)) = env {
         cmd.env(k, v);

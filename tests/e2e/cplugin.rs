@@ -83,6 +83,7 @@ fn a_failing_or_crashing_c_renderer_costs_one_row() {
         let o = std::process::Command::new(host_bin())
             .current_dir(root())
             .env_remove("VGPU_PLUGIN_PATH")
+            .env("VGPU_NO_HOST_COST", "1")
             .env("VGPU_C_FAULT", fault)
             .args(["run", "--plugin", so.to_str().unwrap(), "--suite", "render"])
             .args(["--assets", scenes.path().to_str().unwrap()])
@@ -149,7 +150,9 @@ fn run_c(
     ensure_plugins();
     let out = tempfile::tempdir().unwrap();
     let mut cmd = std::process::Command::new(host_bin());
-    cmd.current_dir(root()).env_remove("VGPU_PLUGIN_PATH");
+    cmd.current_dir(root())
+        .env_remove("VGPU_PLUGIN_PATH")
+        .env("VGPU_NO_HOST_COST", "1");
     if let Some(f) = fault {
         cmd.env("VGPU_C_FAULT", f);
     }

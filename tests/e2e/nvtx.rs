@@ -19,6 +19,7 @@ fn every_stage_is_a_range_in_the_tool_domain_and_samples_are_marks() {
             plugin_file("vgpu_fixture_nvtx_inject"),
         )
         .env("VGPU_NVTX_LOG", &log)
+        .env("VGPU_NO_HOST_COST", "1")
         .args([
             "run",
             "--plugin",

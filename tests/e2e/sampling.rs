@@ -167,3 +167,39 @@ fn conformance_on_every_core_gives_the_same_verdicts() {
     assert!(one.len() > 5, "{one:?}");
     assert_eq!(one, verdicts("2"));
 }
+
+#[test]
+fn the_host_cost_is_measured_beside_the_results() {
+    let out = tempfile::tempdir().unwrap();
+    let r = crate::support::host_with(
+        &[
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            "assets/shapes.svg",
+            "--size",
+            "64",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+        &[("VGPU_NO_HOST_COST", "0")],
+    );
+    let stdout = r.ok();
+    assert!(
+        stdout.contains("host cost in this run: null plugin"),
+        "{stdout}"
+    );
+    let dir = only_run_dir(out.path());
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    let cost = &info["host_cost"];
+    assert!(cost["null_frame_ns"].as_f64().unwrap() > 0.0, "{cost}");
+    assert!(cost["job_round_trip_ms"].as_f64().unwrap() > 0.0, "{cost}");
+    assert!(cost["resvg_worker_ratio"].as_f64().unwrap() > 0.5, "{cost}");
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(html.contains("host cost in this run"));
+}

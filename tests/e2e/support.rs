@@ -144,6 +144,8 @@ pub fn host_with(args: &[&str], plugin_path: Option<&Path>, env: &[(&str, &str)]
     let tag = new_tag();
     let mut cmd = Command::new(host_bin());
     cmd.args(args).current_dir(root()).env("VGPU_E2E_RUN", &tag);
+    // A few seconds per run; `sampling::the_host_cost_is_measured_beside_the_results` checks it.
+    cmd.env("VGPU_NO_HOST_COST", "1");
     cmd.envs(env.iter().copied());
     match plugin_path {
         Some(p) => cmd.env("VGPU_PLUGIN_PATH", p),
