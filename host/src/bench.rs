@@ -84,25 +84,13 @@ fn worker_round(
     )?;
     let dir = tempfile::tempdir()?;
     let options = RunOptions {
-        samples,
         timeout: std::time::Duration::from_secs(120),
-        init: Default::default(),
-        run_dir: dir.path().to_path_buf(),
-        save_images: false,
-        accuracy: false,
-        scene_options: SceneOptions::default(),
-        tess_samples: 0,
-        tess_warmup: 0,
-        tess_budget_ms: 0,
-        tess_target_ci: 0.0,
-        monitors: vec![],
-        memory_limit: None,
-        interrupt: Default::default(),
         sandbox: if sandboxed {
             crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default())
         } else {
             crate::sandbox::Setting::Off
         },
+        ..RunOptions::new(dir.path().to_path_buf(), samples)
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
     let row = &rows[0];
@@ -239,29 +227,19 @@ pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
         },
     )?;
     let dir = tempfile::tempdir()?;
+    let samples = SampleCounts {
+        dry: 0,
+        warmup: 0,
+        wet: 1,
+        readback: 1,
+        budget_ms: 0,
+        target_ci: 0.0,
+    };
     let run_options = RunOptions {
-        samples: SampleCounts {
-            dry: 0,
-            warmup: 0,
-            wet: 1,
-            readback: 1,
-            budget_ms: 0,
-            target_ci: 0.0,
-        },
         timeout: std::time::Duration::from_secs(60),
-        init: Default::default(),
-        run_dir: dir.path().to_path_buf(),
-        save_images: false,
-        accuracy: false,
         scene_options: options.clone(),
-        tess_samples: 0,
-        tess_warmup: 0,
-        tess_budget_ms: 0,
-        tess_target_ci: 0.0,
-        monitors: vec![],
-        memory_limit: None,
-        interrupt: Default::default(),
         sandbox: crate::sandbox::Setting::for_scenes(&twice, &options),
+        ..RunOptions::new(dir.path().to_path_buf(), samples)
     };
     let mut clock = Clock(Vec::new());
     Runner::new(plugins, &twice, run_options)?.run(&jobs, vec![], &mut clock);
@@ -561,21 +539,12 @@ fn lyon_worker_round(
     let jobs = plan::plan_tessellation(&[(0, plugin)], scenes, &suite, &knobs, 0)?;
     let dir = tempfile::tempdir()?;
     let options = RunOptions {
-        samples: SampleCounts::default(),
         timeout: std::time::Duration::from_secs(300),
-        init: Default::default(),
-        run_dir: dir.path().to_path_buf(),
-        save_images: false,
-        accuracy: false,
-        scene_options: SceneOptions::default(),
         tess_samples: samples,
         tess_warmup: 1,
         tess_budget_ms: u64::MAX / 4,
-        tess_target_ci: 0.0,
-        monitors: vec![],
-        memory_limit: None,
-        interrupt: Default::default(),
         sandbox: crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default()),
+        ..RunOptions::new(dir.path().to_path_buf(), SampleCounts::default())
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);
     let row = &rows[0];

@@ -249,6 +249,10 @@ pub struct RunArgs {
     /// Largest primitive count of the scaling suite.
     #[arg(long, default_value_t = 100_000)]
     pub scaling_max: usize,
+    /// A scaling series stops climbing after the first count whose median call takes longer
+    /// than this (larger counts are recorded `skipped`); 0: every count runs.
+    #[arg(long, default_value_t = 40.0, value_name = "MS")]
+    pub scaling_call_ms: f64,
     /// Generator layout of the scaling suite: `random` (same-size primitives at random
     /// places), `thesis` (the thesis' shrinking grid: triangles, quadratics, cubics) or
     /// `both`.
@@ -893,16 +897,16 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         .map(|(g, f)| Property::new(format!("font_family.{g}"), f))
         .collect();
     properties.shrink_to_fit();
+    // The cold frame is the image judged: nothing is timed, nothing rendered twice.
+    let samples = SampleCounts {
+        dry: 0,
+        warmup: 0,
+        wet: 0,
+        readback: 1,
+        budget_ms: 0,
+        target_ci: 0.0,
+    };
     let run_options = RunOptions {
-        // The cold frame is the image judged: nothing is timed, nothing rendered twice.
-        samples: SampleCounts {
-            dry: 0,
-            warmup: 0,
-            wet: 0,
-            readback: 1,
-            budget_ms: 0,
-            target_ci: 0.0,
-        },
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
             font_dirs: vec![args
@@ -915,18 +919,11 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
             system_fonts: false,
             properties: properties.into(),
         },
-        run_dir: run_dir.clone(),
         save_images: true,
-        accuracy: false,
         scene_options: options.clone(),
-        tess_samples: 0,
-        tess_warmup: 0,
-        tess_budget_ms: 0,
-        tess_target_ci: 0.0,
-        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        interrupt: Default::default(),
         sandbox: crate::sandbox::Setting::for_scenes(&scenes, &options),
+        ..RunOptions::new(run_dir.clone(), samples)
     };
     let names: Vec<String> = renderers
         .iter()
@@ -1110,24 +1107,15 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
     );
     info.write(&run_dir)?;
     let options = RunOptions {
-        samples,
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
             system_fonts: true,
             ..Default::default()
         },
-        run_dir: run_dir.clone(),
-        save_images: false,
-        accuracy: false,
         sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
-        tess_samples: 0,
-        tess_warmup: 0,
-        tess_budget_ms: 0,
-        tess_target_ci: 0.0,
-        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        interrupt: Default::default(),
+        ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs(&renderers, &scenes, &jobs, options)?;
     let costs = crate::effects::aggregate(&rows, &pairs);
@@ -1263,24 +1251,19 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     );
     info.write(&run_dir)?;
     let options = RunOptions {
-        samples,
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
             system_fonts: true,
             ..Default::default()
         },
-        run_dir: run_dir.clone(),
         save_images: true,
         accuracy: true,
         sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
         tess_samples: 3,
-        tess_warmup: 0,
         tess_budget_ms: 200,
-        tess_target_ci: 0.0,
-        monitors: vec![],
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        interrupt: Default::default(),
+        ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs_on(&plugins, &scenes, &jobs, options, args.jobs.get())?;
     // Verdicts on the hard cases.
@@ -1999,6 +1982,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         } else {
             args.precision.max(0.0)
         },
+        scaling_call_ms: args.scaling_call_ms.max(0.0),
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {

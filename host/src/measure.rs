@@ -82,6 +82,8 @@ pub enum Status {
     Unsupported(Vec<String>),
     /// The plugin refused the scene or setting in its own words (`ErrorKind::UNSUPPORTED`).
     UnsupportedBy(String),
+    /// Not run, and why (a scaling series that stopped climbing below this count).
+    Skipped(String),
 }
 
 impl std::fmt::Display for Status {
@@ -105,6 +107,7 @@ impl std::fmt::Display for Status {
             Status::InvalidOutput(m) => write!(f, "invalid output: {m}"),
             Status::Unsupported(needs) => write!(f, "unsupported: needs {}", needs.join(", ")),
             Status::UnsupportedBy(reason) => write!(f, "unsupported: {reason}"),
+            Status::Skipped(why) => write!(f, "skipped: {why}"),
         }
     }
 }
@@ -126,6 +129,7 @@ impl Status {
             Status::LeftRunning(_) => "left running",
             Status::InvalidOutput(_) => "invalid output",
             Status::Unsupported(_) | Status::UnsupportedBy(_) => "unsupported",
+            Status::Skipped(_) => "skipped",
         }
     }
 

@@ -43,6 +43,9 @@ pub struct RunOptions {
     pub tess_budget_ms: u64,
     /// Adaptive tessellation sampling's target CI width (0: fixed counts).
     pub tess_target_ci: f64,
+    /// A scaling series stops climbing after the first count whose median call took longer
+    /// than this many milliseconds; its larger counts are recorded `skipped` (0: no cap).
+    pub scaling_call_ms: f64,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
@@ -55,6 +58,21 @@ pub struct RunOptions {
     pub interrupt: Arc<AtomicBool>,
     /// Whether workers are sandboxed, and how.
     pub sandbox: crate::sandbox::Setting,
+}
+
+/// A scaling job's series (plugin, primitive, knobs) and its primitive count.
+fn scaling_series(label: &crate::measure::JobLabel) -> Option<(String, usize)> {
+    if label.suite != "scaling" {
+        return None;
+    }
+    let n = label.primitives?;
+    let key = format!(
+        "{}|{}|{:?}",
+        label.plugin,
+        label.primitive.as_deref().unwrap_or(""),
+        label.knobs
+    );
+    Some((key, n))
 }
 
 /// How often a running job's worker is checked (memory, interrupt).
@@ -296,6 +314,32 @@ pub struct Runner<'a> {
     sandboxes: HashMap<usize, String>,
     /// The machine before and after the last job that finished in its worker.
     noise: Option<(crate::noise::Probe, crate::noise::Probe)>,
+}
+
+impl RunOptions {
+    /// Options with these samples and results folder; nothing else on (no images, accuracy,
+    /// monitors, memory limit or sandbox), tessellation sampled once, a 30 s job limit.
+    /// Callers set the rest with struct update syntax.
+    pub fn new(run_dir: PathBuf, samples: SampleCounts) -> RunOptions {
+        RunOptions {
+            samples,
+            timeout: Duration::from_secs(30),
+            init: InitOptions::default(),
+            run_dir,
+            save_images: false,
+            tess_samples: 1,
+            tess_warmup: 0,
+            tess_budget_ms: 0,
+            tess_target_ci: 0.0,
+            scaling_call_ms: 0.0,
+            accuracy: false,
+            scene_options: crate::scene::SceneOptions::default(),
+            monitors: vec![],
+            memory_limit: None,
+            interrupt: Arc::default(),
+            sandbox: crate::sandbox::Setting::Off,
+        }
+    }
 }
 
 impl<'a> Runner<'a> {
@@ -740,6 +784,20 @@ impl<'a> Runner<'a> {
             .join(format!("{stem}.png"))
     }
 
+    /// Records where a scaling series passes `--scaling-call-ms`.
+    fn note_scaling_cap(&self, row: &Row, capped: &mut HashMap<String, (usize, f64)>) {
+        let cap = self.options.scaling_call_ms;
+        let Some((key, n)) = scaling_series(&row.label) else {
+            return;
+        };
+        let Some(ms) = row.tessellate.as_ref().map(|t| t.median / 1e6) else {
+            return;
+        };
+        if cap > 0.0 && ms > cap && capped.get(&key).is_none_or(|(at, _)| *at > n) {
+            capped.insert(key, (n, ms));
+        }
+    }
+
     /// Runs every job not already in `done` (rows recorded by an interrupted run being
     /// resumed); returns every finished row in job order, and whether the run was interrupted.
     pub fn run(
@@ -760,6 +818,12 @@ impl<'a> Runner<'a> {
         });
         let mut rows = done;
         let mut interrupted = false;
+        // Scaling series that stopped climbing: the count and median call where they did.
+        let mut capped: HashMap<String, (usize, f64)> = HashMap::new();
+        let mut warned = std::collections::HashSet::new();
+        for r in &rows {
+            self.note_scaling_cap(r, &mut capped);
+        }
         for job in todo {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 interrupted = true;
@@ -786,7 +850,30 @@ impl<'a> Runner<'a> {
                 rows.push(row);
                 continue;
             }
-            let mut row = match &job.settled {
+            let over_cap = scaling_series(&job.label).and_then(|(key, n)| {
+                let (at, ms) = capped.get(&key)?;
+                (n > *at).then(|| {
+                    if warned.insert(key) {
+                        reporter.event(&Event::Warned {
+                            message: &format!(
+                                "scaling: {} {} stopped climbing at {at} primitives (a call \
+                                 took {ms:.1} ms, over --scaling-call-ms {}); larger counts \
+                                 skipped",
+                                job.label.plugin,
+                                job.label.primitive.as_deref().unwrap_or("?"),
+                                self.options.scaling_call_ms
+                            ),
+                        });
+                    }
+                    Status::Skipped(format!(
+                        "the series stopped at {at} primitives, whose call took {ms:.1} ms \
+                         (over --scaling-call-ms {})",
+                        self.options.scaling_call_ms
+                    ))
+                })
+            });
+            let settled = job.settled.clone().or(over_cap);
+            let mut row = match &settled {
                 Some(status) => Row::failed(job.label.clone(), status, None),
                 None => match self.execute(job) {
                     Ok(Samples::Render(mut samples)) => {
@@ -836,7 +923,8 @@ impl<'a> Runner<'a> {
                     }
                 },
             };
-            if job.settled.is_none() {
+            if settled.is_none() {
+                self.note_scaling_cap(&row, &mut capped);
                 if let Some((before, after)) = self.noise.take() {
                     let (interference, why) = crate::noise::judge(&before, &after, &row.frames_ns);
                     row.interference = Some(interference);

@@ -312,9 +312,16 @@ pub fn render_job(
     // of k so that each sample lasts at least BATCH_NS.
     // Then, with adaptive sampling, more until the frame time is stationary (a software
     // adapter compiles and caches for a while): at most 30 frames or a quarter of the budget.
-    let mut warm_ns = Vec::with_capacity(n.warmup);
-    while warm_ns.len() < n.warmup
-        || (n.target_ci > 0.0 && warm_ns.len() < 30 && !stationary(&warm_ns) && !over(4))
+    // A slow renderer's cold and dry frames were its warm-up: at a tenth of the budget per
+    // frame, more would leave no time for the wet samples.
+    let warmup = if slow && !dry_ns.is_empty() {
+        0
+    } else {
+        n.warmup
+    };
+    let mut warm_ns = Vec::with_capacity(warmup);
+    while warm_ns.len() < warmup
+        || (n.target_ci > 0.0 && !slow && warm_ns.len() < 30 && !stationary(&warm_ns) && !over(4))
     {
         if over(2) {
             break;

@@ -220,3 +220,57 @@ fn generate_writes_deterministic_files() {
         "{scenes}"
     );
 }
+
+#[test]
+fn a_scaling_series_stops_climbing_past_the_call_cap() {
+    let out = tempfile::tempdir().unwrap();
+    let run = host(
+        &[
+            "run",
+            "--plugin",
+            "lyon",
+            "--suite",
+            "scaling",
+            "--scaling-layout",
+            "random",
+            "--scaling-max",
+            "20",
+            "--scaling-call-ms",
+            "0.000001",
+            "--tess-samples",
+            "3",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    run.ok();
+    let rows = rows(&only_run_dir(out.path()));
+    // 1, 2, 5, 10, 20 of 6 kinds: each series runs its first count (whose call is over the
+    // cap) and skips the rest, saying where and why.
+    assert_eq!(rows.len(), 6 * 5);
+    for r in &rows {
+        let n = r["primitives"].as_u64().unwrap();
+        let status = r["status"].as_str().unwrap();
+        if n == 1 {
+            assert_eq!(status, "ok", "{r}");
+        } else {
+            assert_eq!(r["status_kind"], "skipped", "{r}");
+            assert!(
+                status.contains("stopped at 1 primitives") && status.contains("--scaling-call-ms"),
+                "{status}"
+            );
+        }
+    }
+    let stderr = run.stderr();
+    assert_eq!(
+        stderr.matches("stopped climbing at 1 primitives").count(),
+        6,
+        "one line per series: {stderr}"
+    );
+    assert!(
+        run.stdout().contains("lyon: 6 ok, 24 skipped"),
+        "{}",
+        run.stdout()
+    );
+}
