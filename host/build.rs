@@ -1,14 +1,6 @@
-//! Records the git revision of the build, for `run.json`, and compiles the NVTX shim.
+//! Records the git revision of the build, for `run.json`.
 
 fn main() {
-    if std::env::var_os("CARGO_FEATURE_NVTX").is_some() {
-        cc::Build::new()
-            .include("nvtx/include")
-            .file("nvtx/shim.c")
-            .warnings(false)
-            .compile("vgpu_nvtx");
-        println!("cargo:rerun-if-changed=nvtx");
-    }
     let manifest = std::path::PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").unwrap());
     let root = manifest.parent().unwrap();
     let git = root.join(".git");

@@ -6,7 +6,7 @@ use crate::support::{ensure_plugins, host_bin, only_run_dir, plugin_file, root, 
 const SQUARE: &[u8] = br#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10"/></svg>"#;
 
 #[test]
-fn every_stage_is_a_range_in_the_tool_domain_and_samples_are_marks() {
+fn every_stage_is_a_range_named_for_the_tool_and_samples_are_marks() {
     ensure_plugins();
     let scenes = crate::support::scene_dir(&[], &[("plain.svg", SQUARE)]);
     let out = tempfile::tempdir().unwrap();
@@ -44,30 +44,26 @@ fn every_stage_is_a_range_in_the_tool_domain_and_samples_are_marks() {
         .all(|r| r["status"] == "ok"));
     let text = std::fs::read_to_string(&log).expect("the injection library was loaded");
     let lines: Vec<&str> = text.lines().collect();
-    // One worker per plugin, each creating the tool's domain once.
+    // One worker per plugin, each injected once; every event carries the tool's prefix.
     assert_eq!(
         lines.iter().filter(|l| l.starts_with("injected")).count(),
         2
     );
-    assert_eq!(
-        lines.iter().filter(|l| **l == "domain vgpu-bench").count(),
-        2,
-        "{text}"
-    );
     let ranges: Vec<&str> = lines
         .iter()
-        .filter_map(|l| l.strip_prefix("push "))
+        .filter_map(|l| l.strip_prefix("push (default) "))
         .collect();
+    assert!(!ranges.is_empty(), "{text}");
     assert!(
-        ranges.iter().all(|r| r.starts_with("vgpu-bench ")),
+        ranges.iter().all(|r| r.starts_with("vgpu-bench: ")),
         "{text}"
     );
-    let pops = lines.iter().filter(|l| **l == "pop vgpu-bench").count();
+    let pops = lines.iter().filter(|l| **l == "pop (default)").count();
     assert_eq!(ranges.len(), pops, "every range is closed");
     let count = |name: &str| {
         ranges
             .iter()
-            .filter(|r| **r == format!("vgpu-bench {name}"))
+            .filter(|r| **r == format!("vgpu-bench: {name}"))
             .count()
     };
     // plugin/scene/stage for init, prepare, each frame and each readback.
@@ -84,7 +80,7 @@ fn every_stage_is_a_range_in_the_tool_domain_and_samples_are_marks() {
     // Sample boundaries are marks.
     let marks: Vec<&str> = lines
         .iter()
-        .filter_map(|l| l.strip_prefix("mark vgpu-bench "))
+        .filter_map(|l| l.strip_prefix("mark (default) vgpu-bench: "))
         .collect();
     for m in [
         "null/plain.svg/dry sample 0",
