@@ -9,35 +9,16 @@
 //! Each stage takes the previous stage's type and never calls back up the chain. Analysis is
 //! pure; reporting reads rows and events only; the worker knows nothing of reporting.
 
-pub mod discover;
-pub mod load;
-pub mod cabi;
-pub mod scene;
-pub mod generate;
-pub mod plan;
-pub mod protocol;
-pub mod monitor;
-pub mod process;
-pub mod noise;
-pub mod sandbox;
-pub mod runner;
-pub mod worker;
 pub mod trace;
+pub mod machine;
 pub mod imagefile;
-pub mod reference;
+pub mod load;
+pub mod scene;
+pub mod run;
 pub mod measure;
 pub mod analyze;
-pub mod event;
 pub mod report;
-pub mod html;
-pub mod plot;
-pub mod conformance;
-pub mod effects;
-pub mod stability;
-pub mod compare;
-pub mod check;
-pub mod machine;
-pub mod bench;
+pub mod suite;
 pub mod cli;
 
 /// The host's version.

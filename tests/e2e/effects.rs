@@ -10,7 +10,7 @@ fn feature_analysis_finds_a_filter_in_every_filters_test_that_draws_one_and_none
         ..Default::default()
     };
     let fontdb = vgpu_host::scene::font_database(&options);
-    let files = vgpu_host::plan::scene_files(&[corpus.join("filters")]);
+    let files = vgpu_host::run::plan::scene_files(&[corpus.join("filters")]);
     assert!(files.len() > 200);
     let mut without = Vec::new();
     for (name, path) in &files {
@@ -60,7 +60,7 @@ fn feature_analysis_finds_a_filter_in_every_filters_test_that_draws_one_and_none
         without.len(),
         files.len()
     );
-    for (name, path) in vgpu_host::plan::scene_files(&[corpus.join("shapes")]) {
+    for (name, path) in vgpu_host::run::plan::scene_files(&[corpus.join("shapes")]) {
         if let Ok(scene) = vgpu_host::scene::load(&path, &fontdb) {
             let names = scene.scene.features.names();
             assert!(
@@ -123,7 +123,7 @@ fn effects_table_shows_costs_and_unused_definitions_cost_nothing() {
 fn unused_definitions_do_not_change_the_lowered_scene() {
     let dir = tempfile::tempdir().unwrap();
     let fontdb = vgpu_host::scene::font_database(&Default::default());
-    for p in vgpu_host::effects::pairs(10)
+    for p in vgpu_host::suite::effects::pairs(10)
         .into_iter()
         .filter(|p| p.name.starts_with("unused"))
     {

@@ -4,7 +4,7 @@ use crate::support::{host, only_run_dir, root};
 
 #[test]
 fn every_hard_case_parses_and_says_what_it_exercises() {
-    let files = vgpu_host::plan::scene_files(&[root().join("assets/hard")]);
+    let files = vgpu_host::run::plan::scene_files(&[root().join("assets/hard")]);
     assert!(files.len() >= 40, "{} hard cases", files.len());
     let fontdb = vgpu_host::scene::font_database(&Default::default());
     for (name, path) in files {
@@ -36,7 +36,7 @@ fn stability_survives_every_case_and_reports_where_renderers_break() {
     let dir = only_run_dir(out.path());
     let mut r = csv::Reader::from_path(dir.join("stability.csv")).unwrap();
     let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
-    let cases = vgpu_host::plan::scene_files(&[root().join("assets/hard")]).len();
+    let cases = vgpu_host::run::plan::scene_files(&[root().join("assets/hard")]).len();
     for plugin in ["resvg", "lyon"] {
         let n = recs
             .iter()

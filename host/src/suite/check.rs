@@ -186,9 +186,9 @@ fn judge(row: &serde_json::Value) -> Check {
 /// Checks the plugin at `path`; Ok(true) when every check passed.
 pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
     let path = std::fs::canonicalize(path).with_context(|| format!("{}", path.display()))?;
-    let candidate = crate::discover::PluginCandidate {
+    let candidate = crate::load::discover::PluginCandidate {
         path: path.clone(),
-        origin: crate::discover::Origin::Explicit,
+        origin: crate::load::discover::Origin::Explicit,
     };
     let reg = Registry::load_all(&[candidate]);
     println!("checking {}", path.display());
@@ -227,7 +227,7 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
     let out = tempfile::tempdir()?;
     let exe = std::env::current_exe()?;
     let mut cmd = Command::new(exe);
-    if crate::sandbox::disabled() {
+    if crate::run::sandbox::disabled() {
         cmd.arg("--no-sandbox");
     }
     cmd.arg("run")
@@ -249,7 +249,7 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
         .arg(out.path())
         .stdout(std::process::Stdio::null());
     // A group of its own, registered, so the run's children are killed with it.
-    let mut run = crate::process::Group::spawn(&mut cmd)
+    let mut run = crate::run::process::Group::spawn(&mut cmd)
         .context("cannot start `host run` for the checks")?
         .group;
     let status = run

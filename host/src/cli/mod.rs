@@ -12,15 +12,15 @@ use clap::{Args, Parser, Subcommand};
 use serde::{Deserialize, Serialize};
 use vgpu_plugin_api::{InitOptions, Property};
 
-use crate::discover::{self, DiscoverOptions};
-use crate::event::Fanout;
-use crate::generate::{self, GenerateOptions, Primitive};
+use crate::load::discover::{self, DiscoverOptions};
 use crate::load::{LoadedPlugin, Registry};
 use crate::machine::MachineInfo;
-use crate::plan::{self, PlanOptions};
-use crate::protocol::SampleCounts;
 use crate::report::{self, FileReporter, PluginRecord, RunInfo, SceneRecord, TerminalReporter};
-use crate::runner::{RunOptions, Runner};
+use crate::run::event::Fanout;
+use crate::run::plan::{self, PlanOptions};
+use crate::run::protocol::SampleCounts;
+use crate::run::runner::{RunOptions, Runner};
+use crate::scene::generate::{self, GenerateOptions, Primitive};
 use crate::scene::SceneOptions;
 
 /// Benchmarks 2D vector renderers and tessellators loaded as plugins.
@@ -147,21 +147,21 @@ fn parse_fraction(s: &str) -> Result<f64, String> {
 }
 
 fn compare_runs(args: &CompareArgs) -> Result<()> {
-    let (old_rows, old_info) = crate::compare::read_run(&args.old)?;
-    let (new_rows, new_info) = crate::compare::read_run(&args.new)?;
-    for c in crate::compare::caveats(&old_info, &new_info) {
+    let (old_rows, old_info) = crate::report::compare::read_run(&args.old)?;
+    let (new_rows, new_info) = crate::report::compare::read_run(&args.new)?;
+    for c in crate::report::compare::caveats(&old_info, &new_info) {
         eprintln!("host: warning: {c}");
     }
-    let th = crate::compare::Thresholds {
+    let th = crate::report::compare::Thresholds {
         time: args.threshold,
         accuracy_pct: args.accuracy_threshold,
         resamples: crate::analyze::BOOTSTRAP_RESAMPLES,
         judge_noisy: args.judge_noisy,
     };
-    let c = crate::compare::compare(&old_rows, &new_rows, th);
-    print!("{}", crate::compare::render(&c, th, args.all));
+    let c = crate::report::compare::compare(&old_rows, &new_rows, th);
+    print!("{}", crate::report::compare::render(&c, th, args.all));
     if let Some(path) = &args.csv {
-        crate::compare::write_csv(path, &c)
+        crate::report::compare::write_csv(path, &c)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if c.regressed() {
@@ -278,9 +278,9 @@ pub struct RunArgs {
     /// Sample a monitor during every job: `cpu`, `mem`, `sys`, `heartbeat`, `gpu` (NVIDIA,
     /// through NVML) or a monitor plugin by name (`pressure`), with a frequency:
     /// `--monitor cpu=10hz` (repeatable). Samples go to `monitors/<name>.csv`.
-    #[arg(long = "monitor", value_name = "NAME=FREQ", value_parser = crate::monitor::parse_spec)]
+    #[arg(long = "monitor", value_name = "NAME=FREQ", value_parser = crate::run::monitor::parse_spec)]
     #[serde(default)]
-    pub monitors: Vec<crate::monitor::MonitorSpec>,
+    pub monitors: Vec<crate::run::monitor::MonitorSpec>,
     /// Print the CPU split (user, nice, system, idle, ...) second by second while each renderer
     /// renders the largest scene (adds `--monitor sys=1hz`).
     #[arg(long)]
@@ -597,10 +597,10 @@ pub struct WorkerArgs {
     pub monitor: bool,
     /// Enter this sandbox (a JSON policy) before loading the plugin.
     #[arg(long, value_parser = parse_policy)]
-    pub sandbox: Option<crate::sandbox::Policy>,
+    pub sandbox: Option<crate::run::sandbox::Policy>,
 }
 
-fn parse_policy(s: &str) -> Result<crate::sandbox::Policy, String> {
+fn parse_policy(s: &str) -> Result<crate::run::sandbox::Policy, String> {
     serde_json::from_str(s).map_err(|e| format!("not a sandbox policy: {e}"))
 }
 
@@ -688,11 +688,11 @@ impl SceneArgs {
 /// Runs the parsed command line.
 pub fn execute(cli: Cli) -> Result<()> {
     if cli.plugins.no_sandbox {
-        crate::sandbox::disable();
+        crate::run::sandbox::disable();
     }
-    crate::runner::set_randomize_layout(cli.plugins.randomize_layout);
+    crate::run::runner::set_randomize_layout(cli.plugins.randomize_layout);
     if !matches!(cli.command, Commands::Worker(_)) {
-        crate::process::adopt_orphans();
+        crate::run::process::adopt_orphans();
     }
     match cli.command {
         Commands::List(args) => list(&cli.plugins, &args),
@@ -702,8 +702,8 @@ pub fn execute(cli: Cli) -> Result<()> {
             run(&cli.plugins, &args)
         }
         Commands::Scenes(args) => scenes(&args),
-        Commands::BenchOverhead(args) => crate::bench::overhead(&cli.plugins, &args),
-        Commands::BenchTessellation(args) => crate::bench::tessellation(&cli.plugins, &args),
+        Commands::BenchOverhead(args) => crate::suite::bench::overhead(&cli.plugins, &args),
+        Commands::BenchTessellation(args) => crate::suite::bench::tessellation(&cli.plugins, &args),
         Commands::Generate(args) => generate_files(&args),
         Commands::Conformance(args) => conformance(&cli.plugins, &args),
         Commands::Effects(args) => effects(&cli.plugins, &args),
@@ -712,25 +712,25 @@ pub fn execute(cli: Cli) -> Result<()> {
         Commands::Report(args) => {
             let info = RunInfo::read(&args.run_dir)?;
             let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;
-            let path = crate::html::write_report(&args.run_dir, &info, &rows)
+            let path = crate::report::html::write_report(&args.run_dir, &info, &rows)
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
             println!("report: {}", path.display());
             Ok(())
         }
         Commands::CheckPlugin(args) => {
-            if crate::check::check_plugin(&args.path, args.timeout)? {
+            if crate::suite::check::check_plugin(&args.path, args.timeout)? {
                 Ok(())
             } else {
                 bail!("{} does not pass its checks", args.path.display())
             }
         }
         Commands::Worker(args) if args.probe => {
-            crate::worker::probe(&args.plugin_file, args.sandbox.as_ref())
+            crate::run::worker::probe(&args.plugin_file, args.sandbox.as_ref())
         }
         Commands::Worker(args) if args.monitor => {
-            crate::worker::monitor(&args.plugin_file, args.sandbox.as_ref())
+            crate::run::worker::monitor(&args.plugin_file, args.sandbox.as_ref())
         }
-        Commands::Worker(args) => crate::worker::run(&args.plugin_file, args.sandbox.as_ref()),
+        Commands::Worker(args) => crate::run::worker::run(&args.plugin_file, args.sandbox.as_ref()),
     }
 }
 
@@ -748,9 +748,9 @@ fn run_tool_jobs(
 /// Forwards finished rows to the thread that reports them.
 struct RowSender(std::sync::mpsc::Sender<crate::measure::Row>);
 
-impl crate::event::Reporter for RowSender {
-    fn event(&mut self, event: &crate::event::Event<'_>) {
-        if let crate::event::Event::JobFinished { row } = event {
+impl crate::run::event::Reporter for RowSender {
+    fn event(&mut self, event: &crate::run::event::Event<'_>) {
+        if let crate::run::event::Event::JobFinished { row } = event {
             let _ = self.0.send((*row).clone());
         }
     }
@@ -769,7 +769,7 @@ fn run_tool_jobs_on(
     let run_dir = options.run_dir.clone();
     let mut files_out = FileReporter::create(&run_dir)?;
     let mut terminal = TerminalReporter::quiet_summary();
-    use crate::event::Reporter as _;
+    use crate::run::event::Reporter as _;
     let parallel = parallel.clamp(1, jobs.len().max(1));
     let (rows, _) = if parallel == 1 {
         let mut runner = Runner::new(plugins, scenes, options)?;
@@ -777,7 +777,7 @@ fn run_tool_jobs_on(
         runner.run(jobs, vec![], &mut fan)
     } else {
         let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
-        fan.event(&crate::event::Event::RunStarted {
+        fan.event(&crate::run::event::Event::RunStarted {
             run_dir: &run_dir,
             jobs: jobs.len(),
         });
@@ -797,7 +797,7 @@ fn run_tool_jobs_on(
             drop(tx);
             let mut rows = Vec::with_capacity(jobs.len());
             for row in rx {
-                fan.event(&crate::event::Event::JobFinished { row: &row });
+                fan.event(&crate::run::event::Event::JobFinished { row: &row });
                 rows.push(row);
             }
             for h in handles {
@@ -807,7 +807,7 @@ fn run_tool_jobs_on(
             Ok(rows)
         })?;
         rows.sort_by_key(|r| r.label.job);
-        fan.event(&crate::event::Event::RunFinished {
+        fan.event(&crate::run::event::Event::RunFinished {
             rows: &rows,
             interrupted: false,
         });
@@ -856,7 +856,7 @@ fn finish_run_info(mut info: RunInfo, run_dir: &Path) -> Result<()> {
 }
 
 fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
-    use crate::conformance::{self as conf, Verdict};
+    use crate::suite::conformance::{self as conf, Verdict};
     if !args.corpus.join("tests").is_dir() {
         bail!(
             "{} has no tests/ folder (expected the resvg test suite's layout)",
@@ -922,7 +922,7 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         save_images: true,
         scene_options: options.clone(),
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &options),
+        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &options),
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let names: Vec<String> = renderers
@@ -1015,8 +1015,12 @@ fn conformance(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         })
         .collect();
     std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::plot::conformance_chart(&run_dir.join("plots/conformance.svg"), &cat_sizes, &bars)
-        .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    crate::report::plot::conformance_chart(
+        &run_dir.join("plots/conformance.svg"),
+        &cat_sizes,
+        &bars,
+    )
+    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     if let Some(direct) = direct {
         let direct_pass = direct.iter().filter(|p| **p).count();
         let plugin_pass = outcomes
@@ -1049,7 +1053,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
     let (run_id, run_dir) = create_run_dir(&args.out)?;
     let dir = run_dir.join("generated/effects");
     std::fs::create_dir_all(&dir)?;
-    let pairs = crate::effects::pairs(args.shapes.max(1));
+    let pairs = crate::suite::effects::pairs(args.shapes.max(1));
     let mut files = Vec::new();
     for p in &pairs {
         for (side, text) in [("base", &p.base), ("with", &p.variant)] {
@@ -1093,7 +1097,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
                     job.samples = Some(samples);
                     job.label.suite = "effects".into();
                     job.label.setting = Some(format!("{}:{side}:{round}", pair.name));
-                    job.label.job = crate::protocol::JobId(jobs.len() as u64);
+                    job.label.job = crate::run::protocol::JobId(jobs.len() as u64);
                     jobs.push(job);
                 }
             }
@@ -1112,13 +1116,13 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
             system_fonts: true,
             ..Default::default()
         },
-        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs(&renderers, &scenes, &jobs, options)?;
-    let costs = crate::effects::aggregate(&rows, &pairs);
+    let costs = crate::suite::effects::aggregate(&rows, &pairs);
     let mut w = csv::Writer::from_path(run_dir.join("effects.csv"))?;
     for c in &costs {
         w.serialize(c)?;
@@ -1170,7 +1174,7 @@ fn effects(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
 }
 
 fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
-    use crate::stability as st;
+    use crate::suite::stability as st;
     let reg = plugin_args.registry(&args.plugins);
     let plugins = reg.select_any(&args.plugins)?;
     let hard = match &args.assets {
@@ -1238,7 +1242,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         }
     }
     for (i, job) in jobs.iter_mut().enumerate() {
-        job.label.job = crate::protocol::JobId(i as u64);
+        job.label.job = crate::run::protocol::JobId(i as u64);
         if job.label.suite == "render" {
             job.label.suite = "stability".into();
         }
@@ -1258,7 +1262,7 @@ fn stability(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         },
         save_images: true,
         accuracy: true,
-        sandbox: crate::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
         scene_options,
         tess_samples: 3,
         tess_budget_ms: 200,
@@ -1572,7 +1576,7 @@ fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
     for r in &reg.refused {
         println!("refused: {}: {}", r.path.display(), r.error);
     }
-    let not_built: Vec<_> = crate::discover::system_plugins()
+    let not_built: Vec<_> = crate::load::discover::system_plugins()
         .into_iter()
         .filter(|p| !p.built)
         .collect();
@@ -1807,7 +1811,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                     for mut job in plan::plan_render(one, assets, &options)? {
                         if reuse {
                             // Resolved to the render job's id below, once ids are given.
-                            job.same_as = Some(crate::protocol::JobId(u64::MAX));
+                            job.same_as = Some(crate::run::protocol::JobId(u64::MAX));
                         }
                         job.label.suite = "sweep".into();
                         // A sweep visits many settings: fewer samples each.
@@ -1836,7 +1840,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         let first = jobs.len();
         for mut job in planned {
             job.plugin = pi;
-            job.label.job = crate::protocol::JobId(jobs.len() as u64);
+            job.label.job = crate::run::protocol::JobId(jobs.len() as u64);
             jobs.push(job);
         }
         for i in first..jobs.len() {
@@ -1934,7 +1938,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             (run_dir, info, Vec::new())
         }
     };
-    let sandbox = crate::sandbox::Setting::for_scenes(&scenes, &args.scenes.options());
+    let sandbox = crate::run::sandbox::Setting::for_scenes(&scenes, &args.scenes.options());
     eprintln!("host: sandbox: {}", sandbox.describe());
     info.options.insert("sandbox".into(), sandbox.describe());
     info.write(&run_dir)?;
@@ -1961,7 +1965,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         // A second Ctrl-C while the first is being handled ends the host at once.
         let _ = ctrlc::set_handler(move || {
             if flag.swap(true, Ordering::SeqCst) {
-                crate::process::kill_all();
+                crate::run::process::kill_all();
                 std::process::exit(130);
             }
         });
@@ -1986,9 +1990,9 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {
-                m.push(crate::monitor::MonitorSpec::builtin("sys", 1.0));
+                m.push(crate::run::monitor::MonitorSpec::builtin("sys", 1.0));
             }
-            crate::monitor::resolve(&mut m, &reg.plugins).map_err(anyhow::Error::msg)?;
+            crate::run::monitor::resolve(&mut m, &reg.plugins).map_err(anyhow::Error::msg)?;
             m
         },
         memory_limit,
@@ -2026,7 +2030,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     }
     if !interrupted && !args.no_host_cost {
         // What the harness itself costs, in this run, on this machine (a few seconds).
-        match crate::bench::host_cost(&reg) {
+        match crate::suite::bench::host_cost(&reg) {
             Ok(cost) => {
                 println!("{}", cost.line());
                 info.host_cost = Some(cost);
@@ -2047,7 +2051,7 @@ fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
     }
     // Every row of the run, those of an earlier part of a resumed run included.
     let all_rows = crate::report::read_rows(&run_dir.join("measurements.jsonl"))?;
-    let report = crate::html::write_report(&run_dir, &info, &all_rows)
+    let report = crate::report::html::write_report(&run_dir, &info, &all_rows)
         .with_context(|| format!("cannot write {}/report.html", run_dir.display()))?;
     println!("report: {}", report.display());
     println!("results: {}", run_dir.display());

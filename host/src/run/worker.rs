@@ -12,11 +12,11 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
-use crate::protocol::{
+use crate::run::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
 };
-use crate::sandbox::Policy;
+use crate::run::sandbox::Policy;
 use crate::trace;
 
 /// Takes the process's stdout for the protocol and points fd 1 at stderr, so a plugin that
@@ -47,7 +47,9 @@ impl Channel {
 /// starts: Landlock confines the calling thread and those it starts later).
 fn confine(policy: Option<&Policy>) -> Result<Option<String>, String> {
     policy
-        .map(|p| crate::sandbox::enter(p).map_err(|e| format!("cannot enter the sandbox: {e}")))
+        .map(|p| {
+            crate::run::sandbox::enter(p).map_err(|e| format!("cannot enter the sandbox: {e}"))
+        })
         .transpose()
 }
 
@@ -66,9 +68,9 @@ pub fn probe(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> 
 }
 
 /// Entry point of `host worker --monitor`: loads a monitor plugin, answers each `poll` line on
-/// stdin with one [`MonitorReply`](crate::monitor::MonitorReply) line, exits at end of input.
+/// stdin with one [`MonitorReply`](crate::run::monitor::MonitorReply) line, exits at end of input.
 pub fn monitor(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
-    use crate::monitor::MonitorReply;
+    use crate::run::monitor::MonitorReply;
     let mut channel = BufWriter::new(take_protocol_channel()?);
     let confined = confine(policy);
     let mut send = |reply: &MonitorReply| -> std::io::Result<()> {

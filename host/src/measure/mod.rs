@@ -1,5 +1,7 @@
 //! Measurement rows: a job's raw samples (or its failure) become one [`Row`] with estimates.
 
+pub mod reference;
+
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -8,7 +10,7 @@ use serde::{Deserialize, Serialize};
 use crate::analyze::geometry;
 use crate::analyze::image::ImageDiff;
 use crate::analyze::{estimate, Estimate};
-use crate::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage, TessSamples};
+use crate::run::protocol::{Failure, FailureKind, JobId, RenderSamples, Stage, TessSamples};
 
 /// The largest outline error over every fill mesh of a scene (path units); truth is sampled
 /// with chords 1/100 of the tessellation's smallest feature of interest (at most 1e-5).
@@ -101,7 +103,7 @@ impl std::fmt::Display for Status {
             Status::TooManyProcesses(n) => write!(
                 f,
                 "too many processes: {n} in the worker's group, over the limit of {}",
-                crate::process::MAX_PROCESSES
+                crate::run::process::MAX_PROCESSES
             ),
             Status::LeftRunning(what) => write!(f, "left running: {what}"),
             Status::InvalidOutput(m) => write!(f, "invalid output: {m}"),
@@ -251,7 +253,7 @@ pub struct Row {
     pub area: Option<AreaCheck>,
     /// What the monitors saw (when any ran).
     #[serde(default)]
-    pub monitor: Option<crate::monitor::MonitorSummary>,
+    pub monitor: Option<crate::run::monitor::MonitorSummary>,
     /// Set when a host-side analysis of the row ran past its budget and was skipped.
     #[serde(default)]
     pub analysis: Option<String>,
@@ -265,7 +267,7 @@ pub struct Row {
     pub noisy: Option<String>,
     /// What the machine did during the job (load, other processes, steal).
     #[serde(default)]
-    pub interference: Option<crate::noise::Interference>,
+    pub interference: Option<crate::run::noise::Interference>,
     /// A hash of the last frame's pixels (sweeps see settings that render the same).
     #[serde(default)]
     pub frame_hash: Option<String>,

@@ -4,6 +4,9 @@
 //! `RootModule::load_from_file`, which caches one module per type and would hand back the first
 //! plugin for every later path. Libraries are never unloaded.
 
+pub mod discover;
+pub mod cabi;
+
 use std::path::{Path, PathBuf};
 
 use abi_stable::library::{lib_header_from_path, LibraryError};
@@ -19,7 +22,7 @@ use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
-use crate::discover::{Origin, PluginCandidate};
+use crate::load::discover::{Origin, PluginCandidate};
 
 /// How long loading one plugin in a probe process may take.
 pub const PROBE_TIMEOUT: Duration = Duration::from_secs(20);
@@ -235,7 +238,7 @@ pub enum Module {
     /// A Rust plugin.
     Rust(PluginModuleRef),
     /// A C plugin (`plugin-api/include/vgpu_plugin.h`).
-    C(crate::cabi::CTable),
+    C(crate::load::cabi::CTable),
 }
 
 /// Opens a plugin file and checks its ABI: a C plugin's table if it exports
@@ -247,7 +250,7 @@ pub fn open_module(path: &Path) -> Result<Module, LoadError> {
         return Err(LoadError::Directory);
     }
     check_elf(path)?;
-    if let Some(table) = crate::cabi::open(path)? {
+    if let Some(table) = crate::load::cabi::open(path)? {
         return Ok(Module::C(table));
     }
     open_rust_module(path).map(Module::Rust)
@@ -409,11 +412,11 @@ pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::null());
-    if let Some(policy) = crate::sandbox::probe_policy(&candidate.path) {
+    if let Some(policy) = crate::run::sandbox::probe_policy(&candidate.path) {
         cmd.arg("--sandbox")
             .arg(serde_json::to_string(&policy).map_err(|e| failed(e.to_string()))?);
     }
-    let spawned = crate::process::Group::spawn(&mut cmd)
+    let spawned = crate::run::process::Group::spawn(&mut cmd)
         .map_err(|e| failed(format!("cannot start probe: {e}")))?;
     let mut group = spawned.group;
     let mut stdout = spawned.stdout.expect("piped stdout");
@@ -446,7 +449,9 @@ pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
             monitor: p.monitor,
         }),
         Some(Err(e)) => Err(e),
-        None => Err(failed(crate::runner::status_from_exit(status).to_string())),
+        None => Err(failed(
+            crate::run::runner::status_from_exit(status).to_string(),
+        )),
     }
 }
 

@@ -211,7 +211,7 @@ struct Mem;
 
 impl Source for Mem {
     fn sample(&mut self, pid: u32) -> Result<Values, String> {
-        Ok(crate::runner::resident_bytes(pid)
+        Ok(crate::run::runner::resident_bytes(pid)
             .map(|b| vec![("rss_bytes".to_string(), b as f64)])
             .unwrap_or_default())
     }
@@ -355,7 +355,7 @@ const PLUGIN_POLL_LIMIT: Duration = Duration::from_secs(1);
 /// A monitor plugin, polled in a process of its own (`host worker --monitor`), so that a
 /// plugin that crashes or hangs costs its samples and nothing else.
 struct Plugin {
-    group: crate::process::Group,
+    group: crate::run::process::Group,
     stdin: ChildStdin,
     stdout: BufReader<ChildStdout>,
     channels: Vec<String>,
@@ -367,15 +367,15 @@ impl Plugin {
     fn spawn(
         file: &Path,
         stderr_log: &Path,
-        sandbox: Option<(&crate::sandbox::Policy, &Path)>,
+        sandbox: Option<(&crate::run::sandbox::Policy, &Path)>,
     ) -> Result<Plugin, String> {
         let fail = |e: std::io::Error| format!("cannot start its worker: {e}");
         let policy = sandbox.map(|(p, temp)| p.with(file, &[temp]));
         let mut cmd =
-            crate::runner::worker_command(stderr_log, policy.as_ref(), sandbox.map(|s| s.1))
+            crate::run::runner::worker_command(stderr_log, policy.as_ref(), sandbox.map(|s| s.1))
                 .map_err(fail)?;
         cmd.arg("--monitor").arg("--plugin-file").arg(file);
-        let spawned = crate::process::Group::spawn(&mut cmd).map_err(fail)?;
+        let spawned = crate::run::process::Group::spawn(&mut cmd).map_err(fail)?;
         let stdin = spawned.stdin.expect("piped stdin");
         let stdout = BufReader::new(spawned.stdout.expect("piped stdout"));
         let mut plugin = Plugin {
@@ -421,11 +421,13 @@ impl Plugin {
     fn stop(&mut self, why: &str) -> String {
         std::thread::sleep(Duration::from_millis(20));
         let ended = match self.group.state() {
-            crate::process::State::Exited(status) => Some(crate::runner::status_from_exit(status)),
-            crate::process::State::Stopped(sig) => Some(crate::measure::Status::Stopped(
-                crate::process::signal_name(sig),
+            crate::run::process::State::Exited(status) => {
+                Some(crate::run::runner::status_from_exit(status))
+            }
+            crate::run::process::State::Stopped(sig) => Some(crate::measure::Status::Stopped(
+                crate::run::process::signal_name(sig),
             )),
-            crate::process::State::Running => None,
+            crate::run::process::State::Running => None,
         };
         self.group.kill();
         let why = match ended {
@@ -492,7 +494,7 @@ impl MonitorSet {
     pub fn open(
         specs: &[MonitorSpec],
         log_dir: &Path,
-        sandbox: Option<(&crate::sandbox::Policy, &Path)>,
+        sandbox: Option<(&crate::run::sandbox::Policy, &Path)>,
     ) -> (MonitorSet, Vec<String>) {
         // SAFETY: sysconf has no preconditions.
         let ticks_per_s = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as f64;

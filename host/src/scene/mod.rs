@@ -4,6 +4,8 @@
 //! Only what is drawn is lowered, so a definition nothing references (an unused `<filter>` or
 //! `<mask>` in `<defs>`) is not a feature of the scene.
 
+pub mod generate;
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;

@@ -84,7 +84,7 @@ pub fn probe(worker: Option<u32>) -> Probe {
         busy_ns,
         steal_ns,
         host_ns: own_cpu_ns(),
-        worker_ns: worker.and_then(|p| crate::process::cpu_ns(p as i32)),
+        worker_ns: worker.and_then(|p| crate::run::process::cpu_ns(p as i32)),
         load1,
     }
 }

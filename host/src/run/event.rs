@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use crate::measure::Row;
-use crate::protocol::JobId;
+use crate::run::protocol::JobId;
 
 /// Something that happened during a run.
 #[derive(Debug)]
@@ -27,7 +27,7 @@ pub enum Event<'a> {
         /// The job's row.
         row: &'a Row,
         /// Every sample.
-        samples: &'a [crate::monitor::MonitorSample],
+        samples: &'a [crate::run::monitor::MonitorSample],
     },
     /// A job ended, successfully or not; its row is final.
     JobFinished {

@@ -15,12 +15,12 @@ use std::time::{Duration, Instant};
 
 use vgpu_plugin_api::InitOptions;
 
-use crate::event::{Event, Reporter};
 use crate::load::LoadedPlugin;
 use crate::measure::{Row, Status};
-use crate::plan::{Job, JobKind, SceneEntry};
-use crate::process::{ForkWatch, Group, State};
-use crate::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
+use crate::run::event::{Event, Reporter};
+use crate::run::plan::{Job, JobKind, SceneEntry};
+use crate::run::process::{ForkWatch, Group, State};
+use crate::run::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
 
 /// Options of a run's execution.
 #[derive(Clone, Debug)]
@@ -51,13 +51,13 @@ pub struct RunOptions {
     /// Options the scenes were loaded with (the references load the same way).
     pub scene_options: crate::scene::SceneOptions,
     /// Monitors sampled during every job.
-    pub monitors: Vec<crate::monitor::MonitorSpec>,
+    pub monitors: Vec<crate::run::monitor::MonitorSpec>,
     /// Resident memory a worker may use before it is killed (`out of memory`).
     pub memory_limit: Option<u64>,
     /// Set (by a Ctrl-C handler) to stop the run: the current job is killed and not recorded.
     pub interrupt: Arc<AtomicBool>,
     /// Whether workers are sandboxed, and how.
-    pub sandbox: crate::sandbox::Setting,
+    pub sandbox: crate::run::sandbox::Setting,
 }
 
 /// A scaling job's series (plugin, primitive, knobs) and its primitive count.
@@ -170,7 +170,7 @@ pub fn frame_hash(data: &[u8]) -> String {
 pub fn status_from_exit(status: ExitStatus) -> Status {
     match (status.signal(), status.code()) {
         (Some(libc::SIGABRT), _) => Status::Aborted,
-        (Some(sig), _) => Status::Crashed(crate::process::signal_name(sig)),
+        (Some(sig), _) => Status::Crashed(crate::run::process::signal_name(sig)),
         (None, Some(code)) => Status::Exited(code),
         (None, None) => Status::Crashed("unknown".into()),
     }
@@ -178,11 +178,11 @@ pub fn status_from_exit(status: ExitStatus) -> Status {
 
 /// A `host worker` command: stdin and stdout piped, stderr appended to `stderr_log`, and
 /// with `policy` the sandbox it must enter first. Spawn it with
-/// [`Group::spawn`](crate::process::Group::spawn): a process group of its own that dies with
+/// [`Group::spawn`](crate::run::process::Group::spawn): a process group of its own that dies with
 /// the host.
 pub fn worker_command(
     stderr_log: &Path,
-    policy: Option<&crate::sandbox::Policy>,
+    policy: Option<&crate::run::sandbox::Policy>,
     temp: Option<&Path>,
 ) -> std::io::Result<Command> {
     let log = File::options().create(true).append(true).open(stderr_log)?;
@@ -231,7 +231,7 @@ impl Worker {
     fn spawn(
         plugin: &Path,
         stderr_log: &Path,
-        policy: Option<&crate::sandbox::Policy>,
+        policy: Option<&crate::run::sandbox::Policy>,
         temp: Option<&Path>,
     ) -> std::io::Result<Worker> {
         let mut cmd = worker_command(stderr_log, policy, temp)?;
@@ -301,11 +301,11 @@ pub struct Runner<'a> {
     scene_dir: tempfile::TempDir,
     scene_files: HashMap<usize, PathBuf>,
     workers: HashMap<usize, Worker>,
-    references: crate::reference::References,
+    references: crate::measure::reference::References,
     /// The run's monitors, between jobs.
-    monitors: Option<crate::monitor::MonitorSet>,
+    monitors: Option<crate::run::monitor::MonitorSet>,
     /// What the monitors saw during the last job: samples, missed deadlines, failures.
-    last_monitor: Option<(Vec<crate::monitor::MonitorSample>, usize, Vec<String>)>,
+    last_monitor: Option<(Vec<crate::run::monitor::MonitorSample>, usize, Vec<String>)>,
     /// Workers' temp dirs (sandboxed workers write nowhere else).
     work_dir: tempfile::TempDir,
     /// Whether the last job's worker answered (it is then checked for busy threads).
@@ -313,7 +313,7 @@ pub struct Runner<'a> {
     /// What each plugin's sandboxed worker said it enforces.
     sandboxes: HashMap<usize, String>,
     /// The machine before and after the last job that finished in its worker.
-    noise: Option<(crate::noise::Probe, crate::noise::Probe)>,
+    noise: Option<(crate::run::noise::Probe, crate::run::noise::Probe)>,
 }
 
 impl RunOptions {
@@ -337,7 +337,7 @@ impl RunOptions {
             monitors: vec![],
             memory_limit: None,
             interrupt: Arc::default(),
-            sandbox: crate::sandbox::Setting::Off,
+            sandbox: crate::run::sandbox::Setting::Off,
         }
     }
 }
@@ -350,11 +350,11 @@ impl<'a> Runner<'a> {
         options: RunOptions,
     ) -> std::io::Result<Self> {
         std::fs::create_dir_all(options.run_dir.join("workers"))?;
-        crate::process::adopt_orphans();
+        crate::run::process::adopt_orphans();
         let work_dir = tempfile::Builder::new().prefix("vgpu-work-").tempdir()?;
         let monitors = (!options.monitors.is_empty()).then(|| {
             let policy = options.sandbox.policy().map(|p| p.for_monitor());
-            let (set, notes) = crate::monitor::MonitorSet::open(
+            let (set, notes) = crate::run::monitor::MonitorSet::open(
                 &options.monitors,
                 &options.run_dir.join("workers"),
                 policy.as_ref().map(|p| (p, work_dir.path())),
@@ -373,7 +373,7 @@ impl<'a> Runner<'a> {
             scene_dir: tempfile::Builder::new().prefix("vgpu-scenes-").tempdir()?,
             scene_files: HashMap::new(),
             workers: HashMap::new(),
-            references: crate::reference::References::new(
+            references: crate::measure::reference::References::new(
                 &options.scene_options,
                 Some(options.run_dir.join("references")),
             ),
@@ -433,7 +433,7 @@ impl<'a> Runner<'a> {
     fn worker_policy(
         &self,
         plugin: usize,
-    ) -> std::io::Result<Option<(crate::sandbox::Policy, PathBuf)>> {
+    ) -> std::io::Result<Option<(crate::run::sandbox::Policy, PathBuf)>> {
         let Some(base) = self.options.sandbox.policy() else {
             return Ok(None);
         };
@@ -485,7 +485,7 @@ impl<'a> Runner<'a> {
                     State::Stopped(sig) => {
                         w.kill();
                         return Err(Lost::Died(
-                            Status::Stopped(crate::process::signal_name(sig)),
+                            Status::Stopped(crate::run::process::signal_name(sig)),
                             Some(Stage::Load),
                         ));
                     }
@@ -579,7 +579,7 @@ impl<'a> Runner<'a> {
         }
         let mut stage = None;
         let mut forks = ForkWatch::new();
-        let noise_before = crate::noise::probe(Some(pid));
+        let noise_before = crate::run::noise::probe(Some(pid));
         let result = loop {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 let w = self.workers.remove(&job.plugin).expect("worker present");
@@ -616,7 +616,7 @@ impl<'a> Runner<'a> {
                         let w = self.workers.remove(&job.plugin).expect("worker present");
                         w.kill();
                         break Err(Lost::Died(
-                            Status::Stopped(crate::process::signal_name(sig)),
+                            Status::Stopped(crate::run::process::signal_name(sig)),
                             stage,
                         ));
                     }
@@ -627,7 +627,7 @@ impl<'a> Runner<'a> {
             match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
-                    self.noise = Some((noise_before, crate::noise::probe(Some(pid))));
+                    self.noise = Some((noise_before, crate::run::noise::probe(Some(pid))));
                     self.finished = true;
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
@@ -654,7 +654,7 @@ impl<'a> Runner<'a> {
     }
 
     /// Stops the job's monitors, keeps them for the next job and their samples for the row.
-    fn stop_monitors(&mut self, running: crate::monitor::Running) {
+    fn stop_monitors(&mut self, running: crate::run::monitor::Running) {
         let stopped = running.stop();
         self.monitors = Some(stopped.set).filter(|m| !m.is_empty());
         self.last_monitor = Some((stopped.samples, stopped.missed, stopped.failures));
@@ -691,7 +691,7 @@ impl<'a> Runner<'a> {
             Status::Error(m) | Status::Panicked(m) | Status::UnsupportedBy(m) => m,
             _ => return status,
         };
-        let Some(denial) = crate::sandbox::explain(message, policy) else {
+        let Some(denial) = crate::run::sandbox::explain(message, policy) else {
             return status;
         };
         reporter.event(&Event::Warned {
@@ -710,7 +710,7 @@ impl<'a> Runner<'a> {
     fn audit(&mut self, job: &Job, row: &mut Row, reporter: &mut dyn Reporter) {
         let finished = std::mem::take(&mut self.finished);
         let sandbox = match &self.options.sandbox {
-            crate::sandbox::Setting::On(_) => self.sandboxes.get(&job.plugin).cloned(),
+            crate::run::sandbox::Setting::On(_) => self.sandboxes.get(&job.plugin).cloned(),
             other => Some(other.short().to_string()),
         };
         if let Some(s) = sandbox {
@@ -747,7 +747,7 @@ impl<'a> Runner<'a> {
         if row.wet.is_none() && row.tessellate.is_none() {
             return;
         }
-        if let Some(share) = crate::process::busy_after_job(&w.group) {
+        if let Some(share) = crate::run::process::busy_after_job(&w.group) {
             let w = self.workers.remove(&job.plugin).expect("worker present");
             w.kill();
             let status = Status::LeftRunning(format!(
@@ -926,7 +926,8 @@ impl<'a> Runner<'a> {
             if settled.is_none() {
                 self.note_scaling_cap(&row, &mut capped);
                 if let Some((before, after)) = self.noise.take() {
-                    let (interference, why) = crate::noise::judge(&before, &after, &row.frames_ns);
+                    let (interference, why) =
+                        crate::run::noise::judge(&before, &after, &row.frames_ns);
                     row.interference = Some(interference);
                     row.noisy = why;
                 }
@@ -940,7 +941,7 @@ impl<'a> Runner<'a> {
                 for f in &failures {
                     reporter.event(&Event::MonitorStopped { message: f });
                 }
-                row.monitor = Some(crate::monitor::summarize(&samples, missed, &failures));
+                row.monitor = Some(crate::run::monitor::summarize(&samples, missed, &failures));
                 reporter.event(&Event::Monitored {
                     row: &row,
                     samples: &samples,

@@ -45,7 +45,7 @@ impl Setting {
     /// The setting for a run over `scenes`: on where the kernel has Landlock, unless
     /// `--no-sandbox` ([`disable`]) said otherwise.
     pub fn for_scenes(
-        scenes: &[crate::plan::SceneEntry],
+        scenes: &[crate::run::plan::SceneEntry],
         options: &crate::scene::SceneOptions,
     ) -> Setting {
         let paths: Vec<PathBuf> = scenes.iter().map(|s| s.path.clone()).collect();

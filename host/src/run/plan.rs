@@ -6,10 +6,10 @@ use std::path::{Path, PathBuf};
 
 use vgpu_plugin_api::{KnobSetting, KnobValue, RendererInfo};
 
-use crate::generate::Primitive;
 use crate::load::LoadedPlugin;
 use crate::measure::{JobLabel, Status};
-use crate::protocol::JobId;
+use crate::run::protocol::JobId;
+use crate::scene::generate::Primitive;
 use crate::scene::{self, LoadedScene, SceneError};
 use vgpu_plugin_api::{Command, TessellatorInfo};
 
@@ -23,7 +23,7 @@ pub struct SceneEntry {
     /// The lowered scene, or why it could not be loaded.
     pub loaded: Result<LoadedScene, SceneError>,
     /// For generated scenes: the primitive kind, how many were drawn, and the layout.
-    pub generated: Option<(Primitive, usize, crate::generate::Layout)>,
+    pub generated: Option<(Primitive, usize, crate::scene::generate::Layout)>,
     /// An exact output size (conformance renders at the reference image's size).
     pub size: Option<(u32, u32)>,
 }
@@ -104,10 +104,10 @@ fn load_one(
 
 /// A generated scene's primitive as rows name it: `triangle`, or `thesis-triangle` in the
 /// thesis' grid layout.
-pub fn primitive_label(kind: Primitive, layout: crate::generate::Layout) -> String {
+pub fn primitive_label(kind: Primitive, layout: crate::scene::generate::Layout) -> String {
     match layout {
-        crate::generate::Layout::Random => kind.name().to_string(),
-        crate::generate::Layout::Thesis => format!("thesis-{}", kind.name()),
+        crate::scene::generate::Layout::Random => kind.name().to_string(),
+        crate::scene::generate::Layout::Thesis => format!("thesis-{}", kind.name()),
     }
 }
 
@@ -139,10 +139,10 @@ pub struct Job {
     /// Set when the job's outcome is known without running it.
     pub settled: Option<Status>,
     /// Sample counts for this job, when not the run's (sweeps take fewer).
-    pub samples: Option<crate::protocol::SampleCounts>,
+    pub samples: Option<crate::run::protocol::SampleCounts>,
     /// The same measurement as this earlier job (a sweep's default point is the render
     /// suite's row): its row is reused, relabelled, instead of measuring twice.
-    pub same_as: Option<crate::protocol::JobId>,
+    pub same_as: Option<crate::run::protocol::JobId>,
 }
 
 /// Knob values from the command line: `name=value`.

@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use crate::analyze::image::{compare, ImageDiff, Rgba};
 use crate::measure::Row;
-use crate::plan::SceneEntry;
+use crate::run::plan::SceneEntry;
 use crate::scene::SceneOptions;
 
 /// The tolerant rule: mean absolute error at most this share of full scale ...
@@ -49,7 +49,7 @@ pub struct TestCase {
 /// containing it.
 pub fn collect(corpus: &Path, filter: Option<&str>) -> Vec<TestCase> {
     let root = corpus.join("tests");
-    let files = crate::plan::scene_files(std::slice::from_ref(&root));
+    let files = crate::run::plan::scene_files(std::slice::from_ref(&root));
     files
         .into_iter()
         .filter_map(|(name, svg)| {
@@ -262,7 +262,7 @@ pub fn scenes(cases: &[TestCase], options: &SceneOptions) -> Vec<SceneEntry> {
         .iter()
         .map(|c| (c.name.clone(), c.svg.clone()))
         .collect();
-    let mut entries = crate::plan::load_scenes_parallel(&files, options);
+    let mut entries = crate::run::plan::load_scenes_parallel(&files, options);
     let sizes = crate::analyze::par_map(cases, |c| reference(&c.png).map(|r| (r.width, r.height)));
     for (e, size) in entries.iter_mut().zip(sizes) {
         e.size = size;

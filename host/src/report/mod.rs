@@ -3,6 +3,10 @@
 //!
 //! Reporters read events and rows; they never reach back into the runner or the worker.
 
+pub mod html;
+pub mod plot;
+pub mod compare;
+
 use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::{BufWriter, IsTerminal, Write};
@@ -11,9 +15,9 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::analyze::fit::{scaling_fits, ScalingPoint, THESIS_FITS};
-use crate::event::{Event, Reporter};
 use crate::machine::MachineInfo;
 use crate::measure::Row;
+use crate::run::event::{Event, Reporter};
 use crate::scene::Profile;
 
 /// Writes straight-alpha RGBA8 as a PNG file.
@@ -96,7 +100,7 @@ pub struct RunInfo {
     /// The host's own cost, measured at the end of the run (`host run`; `--no-host-cost`
     /// skips it).
     #[serde(default)]
-    pub host_cost: Option<crate::bench::HostCost>,
+    pub host_cost: Option<crate::suite::bench::HostCost>,
 }
 
 impl RunInfo {
@@ -190,7 +194,7 @@ impl FileReporter {
     fn write_monitor(
         &mut self,
         row: &Row,
-        samples: &[crate::monitor::MonitorSample],
+        samples: &[crate::run::monitor::MonitorSample],
     ) -> std::io::Result<()> {
         for s in samples {
             if !self.monitors.contains_key(&s.monitor) {
@@ -298,7 +302,10 @@ fn ms(ns: f64) -> String {
     format!("{:.3}", ns / 1e6)
 }
 
-fn monitor_field(r: &Row, f: impl Fn(&crate::monitor::MonitorSummary) -> Option<String>) -> String {
+fn monitor_field(
+    r: &Row,
+    f: impl Fn(&crate::run::monitor::MonitorSummary) -> Option<String>,
+) -> String {
     r.monitor.as_ref().and_then(f).unwrap_or_default()
 }
 
@@ -775,7 +782,7 @@ pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
     }
     let series: Vec<_> = series.into_iter().collect();
     std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::plot::accuracy_cost_chart(&run_dir.join("plots/accuracy_cost.svg"), &series)
+    crate::report::plot::accuracy_cost_chart(&run_dir.join("plots/accuracy_cost.svg"), &series)
         .map_err(std::io::Error::other)
 }
 
@@ -1039,7 +1046,10 @@ pub struct TerminalReporter {
     tables: bool,
     /// With `--monitor-table`: the scene whose per-second CPU split is tabled, and the `sys`
     /// samples of each renderer's render job on it.
-    cpu_table: Option<(String, BTreeMap<String, Vec<crate::monitor::MonitorSample>>)>,
+    cpu_table: Option<(
+        String,
+        BTreeMap<String, Vec<crate::run::monitor::MonitorSample>>,
+    )>,
 }
 
 impl TerminalReporter {
@@ -1383,7 +1393,7 @@ pub fn tolerance_table(rows: &[Row]) -> comfy_table::Table {
 
 /// The per-second CPU split table.
 pub fn cpu_split_table(
-    by: &BTreeMap<String, Vec<crate::monitor::MonitorSample>>,
+    by: &BTreeMap<String, Vec<crate::run::monitor::MonitorSample>>,
 ) -> comfy_table::Table {
     let channels = ["user", "nice", "system", "idle", "iowait", "irq", "softirq"];
     let mut header = vec!["renderer", "second"];
@@ -1410,7 +1420,7 @@ pub fn cpu_split_table(
 /// Per plugin: mean CPU and peak resident memory of its workers, and missed monitor
 /// deadlines (printed only when monitors ran).
 pub fn monitor_lines(rows: &[Row]) {
-    let mut by: BTreeMap<&str, Vec<&crate::monitor::MonitorSummary>> = BTreeMap::new();
+    let mut by: BTreeMap<&str, Vec<&crate::run::monitor::MonitorSummary>> = BTreeMap::new();
     for r in rows {
         if let Some(m) = &r.monitor {
             by.entry(&r.label.plugin).or_default().push(m);
@@ -1534,7 +1544,7 @@ mod tests {
     use super::*;
     use crate::analyze::{estimate, image::ImageDiff};
     use crate::measure::{JobLabel, Status};
-    use crate::protocol::JobId;
+    use crate::run::protocol::JobId;
 
     fn row(setting: &str, scene: &str, ok: bool, wet_ms: f64, mae: f64) -> Row {
         let label = JobLabel {

@@ -11,12 +11,12 @@ use anyhow::{bail, Context, Result};
 
 use crate::analyze::{estimate, quantile};
 use crate::cli::{BenchArgs, BenchTessArgs, PluginArgs};
-use crate::discover::{workspace_root, FIXTURE_PREFIX};
-use crate::event::{Event, Reporter};
+use crate::load::discover::{workspace_root, FIXTURE_PREFIX};
 use crate::load::{self, LoadedPlugin, Role};
-use crate::plan::{self, PlanOptions, SceneEntry};
-use crate::protocol::SampleCounts;
-use crate::runner::{RunOptions, Runner};
+use crate::run::event::{Event, Reporter};
+use crate::run::plan::{self, PlanOptions, SceneEntry};
+use crate::run::protocol::SampleCounts;
+use crate::run::runner::{RunOptions, Runner};
 use crate::scene::{self, SceneOptions};
 
 struct Silent;
@@ -86,9 +86,9 @@ fn worker_round(
     let options = RunOptions {
         timeout: std::time::Duration::from_secs(120),
         sandbox: if sandboxed {
-            crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default())
+            crate::run::sandbox::Setting::for_scenes(scenes, &SceneOptions::default())
         } else {
-            crate::sandbox::Setting::Off
+            crate::run::sandbox::Setting::Off
         },
         ..RunOptions::new(dir.path().to_path_buf(), samples)
     };
@@ -179,9 +179,9 @@ impl Reporter for Clock {
 /// (when both are there): a few seconds.
 pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
     let null_path = null_plugin_path(&None)?;
-    let null = load::load(&crate::discover::PluginCandidate {
+    let null = load::load(&crate::load::discover::PluginCandidate {
         path: std::fs::canonicalize(&null_path)?,
-        origin: crate::discover::Origin::Explicit,
+        origin: crate::load::discover::Origin::Explicit,
     })
     .with_context(|| format!("cannot load {}", null_path.display()))?;
     let tiger = tiger_or(&None).ok();
@@ -238,7 +238,7 @@ pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
     let run_options = RunOptions {
         timeout: std::time::Duration::from_secs(60),
         scene_options: options.clone(),
-        sandbox: crate::sandbox::Setting::for_scenes(&twice, &options),
+        sandbox: crate::run::sandbox::Setting::for_scenes(&twice, &options),
         ..RunOptions::new(dir.path().to_path_buf(), samples)
     };
     let mut clock = Clock(Vec::new());
@@ -287,9 +287,9 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         .select(&["resvg".to_string()], Role::Renderer)?
         .remove(0);
     let null_path = null_plugin_path(&args.null_plugin)?;
-    let null = load::load(&crate::discover::PluginCandidate {
+    let null = load::load(&crate::load::discover::PluginCandidate {
         path: std::fs::canonicalize(&null_path)?,
-        origin: crate::discover::Origin::Explicit,
+        origin: crate::load::discover::Origin::Explicit,
     })
     .with_context(|| format!("cannot load {}", null_path.display()))?;
     let name = scene_path
@@ -322,7 +322,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
         samples.wet, args.rounds
     );
-    let sandbox = crate::sandbox::Setting::for_scenes(&scenes, &SceneOptions::default());
+    let sandbox = crate::run::sandbox::Setting::for_scenes(&scenes, &SceneOptions::default());
     let sandboxed = sandbox.policy().is_some();
     println!("sandbox: {}", sandbox.describe());
     let mut t = comfy_table::Table::new();
@@ -543,7 +543,7 @@ fn lyon_worker_round(
         tess_samples: samples,
         tess_warmup: 1,
         tess_budget_ms: u64::MAX / 4,
-        sandbox: crate::sandbox::Setting::for_scenes(scenes, &SceneOptions::default()),
+        sandbox: crate::run::sandbox::Setting::for_scenes(scenes, &SceneOptions::default()),
         ..RunOptions::new(dir.path().to_path_buf(), SampleCounts::default())
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);

@@ -1,0 +1,13 @@
+//! Running jobs: the plan (jobs from plugins, scenes and settings), the runner and its worker
+//! processes, the protocol they speak, process lifetimes, the sandbox, monitors, noise probes
+//! and the events a run reports.
+
+pub mod plan;
+pub mod protocol;
+pub mod process;
+pub mod sandbox;
+pub mod noise;
+pub mod monitor;
+pub mod event;
+pub mod runner;
+pub mod worker;
