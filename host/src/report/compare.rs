@@ -237,7 +237,7 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         .filter(|t| all || t.verdict != Verdict::Unchanged)
         .collect();
     if !shown.is_empty() {
-        let mut t = crate::report::table(&[
+        let mut t = crate::report::terminal::table(&[
             "job",
             "metric",
             "old ms",

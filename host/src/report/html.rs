@@ -139,11 +139,12 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
     }
     h += "</table>\n";
     h += "<p>";
-    for line in crate::report::status_counts(rows) {
+    for line in crate::report::terminal::status_counts(rows) {
         let _ = write!(h, "{}<br>", esc(&line));
     }
     h += "</p>\n";
-    let identical = crate::report::identical_settings(&crate::report::sweep_points(rows));
+    let identical =
+        crate::report::csvfiles::identical_settings(&crate::report::csvfiles::sweep_points(rows));
     if !identical.is_empty() {
         h += "<p>";
         for line in identical {
@@ -151,7 +152,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         }
         h += "</p>\n";
     }
-    let qualified = crate::report::qualified_lines(rows);
+    let qualified = crate::report::terminal::qualified_lines(rows);
     if !qualified.is_empty() {
         let _ = write!(
             h,
@@ -164,7 +165,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         h += "</p></details>\n";
     }
 
-    for t in crate::report::result_tables(rows) {
+    for t in crate::report::terminal::result_tables(rows) {
         let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));
         if !t.caption.is_empty() {
             let _ = writeln!(h, "<p>{}</p>", esc(&t.caption));

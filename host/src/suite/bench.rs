@@ -5,19 +5,25 @@
 //! null plugin whose calls do nothing (the per-frame cost of the ABI call and the timer).
 
 use std::path::PathBuf;
-use std::time::Instant;
 
 use anyhow::{bail, Context, Result};
+use clap::Args;
 
-use crate::analyze::{estimate, quantile};
-use crate::cli::{BenchArgs, BenchTessArgs, PluginArgs};
-use crate::load::discover::{workspace_root, FIXTURE_PREFIX};
-use crate::load::{self, LoadedPlugin, Role};
-use crate::run::event::{Event, Reporter};
-use crate::run::plan::{self, PlanOptions, SceneEntry};
+use crate::load::LoadedPlugin;
+use crate::run::plan::{self, PlanOptions};
 use crate::run::protocol::SampleCounts;
 use crate::run::runner::{RunOptions, Runner};
-use crate::scene::{self, SceneOptions};
+use crate::scene::SceneOptions;
+use crate::suite::options::*;
+
+use std::time::Instant;
+
+use crate::analyze::{estimate, quantile};
+use crate::load::discover::{workspace_root, FIXTURE_PREFIX};
+use crate::load::{self, Role};
+use crate::run::event::{Event, Reporter};
+use crate::run::plan::SceneEntry;
+use crate::scene;
 
 struct Silent;
 
@@ -636,4 +642,47 @@ pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()
         w.flush()?;
     }
     Ok(())
+}
+
+/// `host bench-overhead`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The scene to render. Default: the thesis' Ghostscript_Tiger.svg from ../shared/corpus.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Longest output side in pixels.
+    #[arg(long, default_value_t = 512)]
+    pub size: u32,
+    /// Wet frames per round.
+    #[arg(long, default_value_t = 50)]
+    pub frames: usize,
+    /// Rounds; in-process and worker measurements alternate.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
+    /// The null plugin's file. Default: the fixture built into target/.
+    #[arg(long)]
+    pub null_plugin: Option<PathBuf>,
+    /// Write the table as CSV here too.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+/// `host bench-tessellation`.
+#[derive(Debug, Args)]
+pub struct BenchTessArgs {
+    /// The scene. Default: the thesis' Ghostscript_Tiger.svg from ../shared/corpus.
+    #[arg(long)]
+    pub scene: Option<PathBuf>,
+    /// Tessellation tolerance.
+    #[arg(long, default_value_t = 0.1)]
+    pub tolerance: f64,
+    /// Timed calls per round.
+    #[arg(long, default_value_t = 50)]
+    pub samples: usize,
+    /// Rounds; in-process and plugin measurements alternate.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: usize,
+    /// Write the table as CSV here too.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
 }

@@ -3,6 +3,21 @@
 //! the check that an unused definition (a `<filter>` or `<mask>` nobody references) costs
 //! nothing.
 
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::{bail, Result};
+use clap::Args;
+use vgpu_plugin_api::InitOptions;
+
+use crate::report::create_run_dir;
+use crate::run::plan::{self, PlanOptions};
+use crate::run::protocol::SampleCounts;
+use crate::run::runner::RunOptions;
+use crate::scene::SceneOptions;
+use crate::suite::options::*;
+use crate::suite::{finish_run_info, run_tool_jobs, tool_run_info};
+
 use std::fmt::Write;
 
 use crate::analyze::fit::t975;
@@ -252,4 +267,160 @@ pub fn aggregate(rows: &[crate::measure::Row], pairs: &[EffectPair]) -> Vec<Effe
         }
     }
     out
+}
+
+/// `host effects`.
+#[derive(Debug, Args)]
+pub struct EffectsArgs {
+    /// Renderer, by name or path (repeatable). Default: every renderer found.
+    #[arg(short, long = "plugin", value_name = "NAME")]
+    pub plugins: Vec<String>,
+    /// Rounds; each renders both scenes of every pair, alternating which goes first.
+    #[arg(long, default_value_t = 3)]
+    pub rounds: usize,
+    /// Wet frames per scene and round.
+    #[arg(long, default_value_t = 20)]
+    pub frames: usize,
+    /// Longest output side in pixels.
+    #[arg(long, default_value_t = 256)]
+    pub size: u32,
+    /// Shapes per scene.
+    #[arg(long, default_value_t = 200)]
+    pub shapes: usize,
+    /// Time limit of one job in seconds.
+    #[arg(long, default_value_t = 60)]
+    pub timeout: u64,
+    /// Folder the results folder is created in.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+}
+
+/// Runs `host effects`: each effect's cost as the ratio of paired scenes with and without it.
+pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
+    let reg = plugin_args.registry(&args.plugins);
+    let renderers = reg.select(&args.plugins, crate::load::Role::Renderer)?;
+    if renderers.is_empty() {
+        bail!("no renderer plugins found (see `host list`)");
+    }
+    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let dir = run_dir.join("generated/effects");
+    std::fs::create_dir_all(&dir)?;
+    let pairs = crate::suite::effects::pairs(args.shapes.max(1));
+    let mut files = Vec::new();
+    for p in &pairs {
+        for (side, text) in [("base", &p.base), ("with", &p.variant)] {
+            let path = dir.join(format!("{}-{side}.svg", p.name));
+            std::fs::write(&path, text)?;
+            files.push((format!("{}-{side}.svg", p.name), path));
+        }
+    }
+    let scene_options = SceneOptions {
+        system_fonts: true,
+        ..SceneOptions::default()
+    };
+    let scenes = plan::load_scenes(&files, &scene_options);
+    let samples = SampleCounts {
+        dry: 1,
+        warmup: 3,
+        wet: args.frames.max(1),
+        readback: 1,
+        budget_ms: 0,
+        target_ci: 0.0,
+    };
+    let mut jobs = Vec::new();
+    for round in 0..args.rounds.max(1) {
+        for (pi, plugin) in renderers.iter().enumerate() {
+            let planned = plan::plan_render(
+                std::slice::from_ref(plugin),
+                &scenes,
+                &PlanOptions {
+                    size: args.size,
+                    knobs: vec![],
+                },
+            )?;
+            for (k, pair) in pairs.iter().enumerate() {
+                let mut two = [planned[2 * k].clone(), planned[2 * k + 1].clone()];
+                if round % 2 == 1 {
+                    two.swap(0, 1);
+                }
+                for mut job in two {
+                    let side = if job.scene % 2 == 0 { "base" } else { "with" };
+                    job.plugin = pi;
+                    job.samples = Some(samples);
+                    job.label.suite = "effects".into();
+                    job.label.setting = Some(format!("{}:{side}:{round}", pair.name));
+                    job.label.job = crate::run::protocol::JobId(jobs.len() as u64);
+                    jobs.push(job);
+                }
+            }
+        }
+    }
+    let info = tool_run_info(
+        run_id,
+        serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes }),
+        &renderers,
+        &[],
+    );
+    info.write(&run_dir)?;
+    let options = RunOptions {
+        timeout: Duration::from_secs(args.timeout.max(1)),
+        init: InitOptions {
+            system_fonts: true,
+            ..Default::default()
+        },
+        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        scene_options,
+        memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
+        ..RunOptions::new(run_dir.clone(), samples)
+    };
+    let rows = run_tool_jobs(&renderers, &scenes, &jobs, options)?;
+    let costs = crate::suite::effects::aggregate(&rows, &pairs);
+    let mut w = csv::Writer::from_path(run_dir.join("effects.csv"))?;
+    for c in &costs {
+        w.serialize(c)?;
+    }
+    w.flush()?;
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header([
+        "renderer",
+        "effect",
+        "without ms",
+        "with ms",
+        "ratio (95% CI over rounds)",
+        "status",
+    ]);
+    let f = |v: Option<f64>| v.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into());
+    for c in &costs {
+        let ratio = match (c.ratio, c.ratio_ci_low, c.ratio_ci_high) {
+            (Some(r), Some(lo), Some(hi)) => {
+                let mut s = format!("{r:.3} ({lo:.3}..{hi:.3})");
+                if c.effect.starts_with("unused") {
+                    s += if lo <= 1.0 && 1.0 <= hi {
+                        " costs nothing"
+                    } else {
+                        " MEASURABLE"
+                    };
+                }
+                s
+            }
+            _ => "-".into(),
+        };
+        t.add_row([
+            c.plugin.clone(),
+            c.effect.clone(),
+            f(c.base_ms),
+            f(c.with_ms),
+            ratio,
+            c.status.clone(),
+        ]);
+    }
+    println!("{t}");
+    println!(
+        "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
+        args.shapes, args.rounds
+    );
+    finish_run_info(info, &run_dir)?;
+    println!("results: {}", run_dir.display());
+    Ok(())
 }

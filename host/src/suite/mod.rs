@@ -1,8 +1,197 @@
 //! The suites, one file each: each owns its options, its planning, its driver and its result
 //! type.
 
+use std::path::Path;
+
+use anyhow::{bail, Result};
+
+use crate::load::LoadedPlugin;
+use crate::machine::MachineInfo;
+use crate::report::files::FileReporter;
+use crate::report::terminal::TerminalReporter;
+use crate::report::{PluginRecord, RunInfo};
+use crate::run::event::Fanout;
+use crate::run::plan;
+use crate::run::runner::{RunOptions, Runner};
+
+pub mod options;
+pub mod standard;
+pub mod tessellation;
 pub mod conformance;
 pub mod effects;
 pub mod stability;
 pub mod check;
 pub mod bench;
+
+/// Runs the jobs of a tool (conformance, effects, stability): files as usual, progress and
+/// status counts on the terminal; the tool prints its own tables.
+pub(crate) fn run_tool_jobs(
+    plugins: &[LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+    jobs: &[plan::Job],
+    options: RunOptions,
+) -> Result<Vec<crate::measure::Row>> {
+    run_tool_jobs_on(plugins, scenes, jobs, options, 1)
+}
+
+/// Forwards finished rows to the thread that reports them.
+pub(crate) struct RowSender(std::sync::mpsc::Sender<crate::measure::Row>);
+
+impl crate::run::event::Reporter for RowSender {
+    fn event(&mut self, event: &crate::run::event::Event<'_>) {
+        if let crate::run::event::Event::JobFinished { row } = event {
+            let _ = self.0.send((*row).clone());
+        }
+    }
+}
+
+/// Runs untimed jobs on `parallel` runners at once (one worker per plugin each), jobs dealt
+/// round-robin; rows are reported as they finish and returned in job order. With 1, one
+/// runner in this thread, as timed suites need.
+pub(crate) fn run_tool_jobs_on(
+    plugins: &[LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+    jobs: &[plan::Job],
+    options: RunOptions,
+    parallel: usize,
+) -> Result<Vec<crate::measure::Row>> {
+    let run_dir = options.run_dir.clone();
+    let mut files_out = FileReporter::create(&run_dir)?;
+    let mut terminal = TerminalReporter::quiet_summary();
+    use crate::run::event::Reporter as _;
+    let parallel = parallel.clamp(1, jobs.len().max(1));
+    let (rows, _) = if parallel == 1 {
+        let mut runner = Runner::new(plugins, scenes, options)?;
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        runner.run(jobs, vec![], &mut fan)
+    } else {
+        let mut fan = Fanout(vec![&mut files_out, &mut terminal]);
+        fan.event(&crate::run::event::Event::RunStarted {
+            run_dir: &run_dir,
+            jobs: jobs.len(),
+        });
+        let (tx, rx) = std::sync::mpsc::channel();
+        let mut rows = std::thread::scope(|scope| -> Result<Vec<crate::measure::Row>> {
+            let mut handles = Vec::new();
+            for k in 0..parallel {
+                let share: Vec<plan::Job> =
+                    jobs.iter().skip(k).step_by(parallel).cloned().collect();
+                let (options, tx) = (options.clone(), tx.clone());
+                handles.push(scope.spawn(move || -> std::io::Result<()> {
+                    let mut runner = Runner::new(plugins, scenes, options)?;
+                    runner.run(&share, vec![], &mut RowSender(tx));
+                    Ok(())
+                }));
+            }
+            drop(tx);
+            let mut rows = Vec::with_capacity(jobs.len());
+            for row in rx {
+                fan.event(&crate::run::event::Event::JobFinished { row: &row });
+                rows.push(row);
+            }
+            for h in handles {
+                h.join()
+                    .map_err(|_| anyhow::anyhow!("a runner thread panicked"))??;
+            }
+            Ok(rows)
+        })?;
+        rows.sort_by_key(|r| r.label.job);
+        fan.event(&crate::run::event::Event::RunFinished {
+            rows: &rows,
+            interrupted: false,
+        });
+        (rows, false)
+    };
+    if let Some(e) = files_out.error {
+        bail!("results in {} are incomplete: {e}", run_dir.display());
+    }
+    Ok(rows)
+}
+
+/// `run.json` of a tool run (conformance, effects, stability), state `running`.
+pub(crate) fn tool_run_info(
+    run_id: String,
+    args: serde_json::Value,
+    plugins: &[LoadedPlugin],
+    knobs: &[(String, String)],
+) -> RunInfo {
+    RunInfo {
+        host_cost: None,
+        run_id,
+        state: "running".into(),
+        host_version: crate::HOST_VERSION.into(),
+        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
+        git_revision: crate::git_revision(),
+        started: chrono::Utc::now().to_rfc3339(),
+        finished: None,
+        command: std::env::args().collect(),
+        args,
+        machine: MachineInfo::collect(),
+        options: Default::default(),
+        plugins: plugins
+            .iter()
+            .flat_map(|p| plugin_records(p, knobs))
+            .collect(),
+        scenes: vec![],
+    }
+}
+
+/// Marks a run complete in its `run.json`.
+pub(crate) fn finish_run_info(mut info: RunInfo, run_dir: &Path) -> Result<()> {
+    info.state = "complete".into();
+    info.finished = Some(chrono::Utc::now().to_rfc3339());
+    info.write(run_dir)?;
+    Ok(())
+}
+
+/// The knob values as text.
+pub(crate) fn knob_map(
+    knobs: &[vgpu_plugin_api::KnobSetting],
+) -> std::collections::BTreeMap<String, String> {
+    knobs
+        .iter()
+        .map(|k| (k.name.to_string(), k.value.to_string()))
+        .collect()
+}
+
+/// One record per role a plugin plays.
+pub(crate) fn plugin_records(
+    p: &LoadedPlugin,
+    overrides: &[(String, String)],
+) -> Vec<PluginRecord> {
+    let mut out = Vec::new();
+    if let Some(r) = &p.renderer {
+        out.push(PluginRecord {
+            name: r.name.to_string(),
+            role: "renderer".into(),
+            version: r.version.to_string(),
+            kind: r.kind.name().into(),
+            input: r.input.name().into(),
+            path: p.path.clone(),
+            features: r.features.names(),
+            knobs: knob_map(&plan::knob_settings(r, overrides).unwrap_or_default()),
+            device: Default::default(),
+        });
+    }
+    if let Some(t) = &p.tessellator {
+        let mut features = vec![];
+        if t.fill {
+            features.push("fill".to_string());
+        }
+        if t.stroke {
+            features.push("stroke".to_string());
+        }
+        out.push(PluginRecord {
+            name: t.name.to_string(),
+            role: "tessellator".into(),
+            version: t.version.to_string(),
+            kind: "cpu".into(),
+            input: "scene".into(),
+            path: p.path.clone(),
+            features,
+            knobs: knob_map(&plan::tess_knob_settings(t, overrides).unwrap_or_default()),
+            device: Default::default(),
+        });
+    }
+    out
+}

@@ -1,6 +1,23 @@
 //! Numerical stability: verdicts on the hard cases, and metamorphic checks (the same scene
 //! translated far away or scaled, with the view following, must render the same).
 
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use vgpu_plugin_api::InitOptions;
+
+use crate::load::discover;
+use crate::report::create_run_dir;
+use crate::run::plan::{self, PlanOptions};
+use crate::run::protocol::SampleCounts;
+use crate::run::runner::RunOptions;
+use crate::scene::SceneOptions;
+use crate::suite::options::*;
+use crate::suite::{finish_run_info, run_tool_jobs_on, tool_run_info};
+
 use crate::analyze::image::ImageDiff;
 use crate::measure::Row;
 
@@ -148,4 +165,318 @@ mod tests {
         let t = &scenes.iter().find(|s| s.0 == "translate-1e3").unwrap().1;
         assert!(t.contains("viewBox=\"1000 1000 100 100\"") && t.contains("translate(1000 1000)"));
     }
+}
+
+/// `host stability`.
+#[derive(Debug, Args)]
+pub struct StabilityArgs {
+    /// Renderer or tessellator, by name or path (repeatable). Default: every plugin found.
+    #[arg(short, long = "plugin", value_name = "NAME")]
+    pub plugins: Vec<String>,
+    /// The hard cases. Default: the built-in assets/hard.
+    #[arg(long)]
+    pub assets: Option<PathBuf>,
+    /// Longest output side in pixels.
+    #[arg(long, default_value_t = 128)]
+    pub size: u32,
+    /// Time limit of one job in seconds.
+    #[arg(long, default_value_t = 20)]
+    pub timeout: u64,
+    /// Folder the results folder is created in.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Jobs at once, one worker each (verdicts and images, nothing timed). Default: the
+    /// core count.
+    #[arg(long, default_value_t = default_jobs())]
+    pub jobs: std::num::NonZeroUsize,
+}
+
+/// Runs `host stability`: the hard cases and their metamorphic variants on each plugin, with
+/// verdicts.
+pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
+    use crate::suite::stability as st;
+    let reg = plugin_args.registry(&args.plugins);
+    let plugins = reg.select_any(&args.plugins)?;
+    let hard = match &args.assets {
+        Some(p) => p.clone(),
+        None => discover::workspace_root()
+            .map(|r| r.join("assets/hard"))
+            .filter(|p| p.is_dir())
+            .context("assets/hard not found; pass --assets")?,
+    };
+    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let meta_dir = run_dir.join("generated/metamorphic");
+    std::fs::create_dir_all(&meta_dir)?;
+    let mut files = plan::scene_files(std::slice::from_ref(&hard));
+    let cases = files.len();
+    let meta = st::metamorphic_scenes();
+    for (name, text) in &meta {
+        let path = meta_dir.join(format!("{name}.svg"));
+        std::fs::write(&path, text)?;
+        files.push((format!("metamorphic/{name}.svg"), path));
+    }
+    let scene_options = SceneOptions {
+        system_fonts: true,
+        ..SceneOptions::default()
+    };
+    let scenes = plan::load_scenes(&files, &scene_options);
+    let samples = SampleCounts {
+        dry: 1,
+        warmup: 1,
+        wet: 3,
+        readback: 1,
+        budget_ms: 0,
+        target_ci: 0.0,
+    };
+    let mut jobs: Vec<plan::Job> = Vec::new();
+    let case_idx: Vec<usize> = (0..cases).collect();
+    for (pi, p) in plugins.iter().enumerate() {
+        if p.renderer.is_some() {
+            for mut job in plan::plan_render(
+                std::slice::from_ref(p),
+                &scenes,
+                &PlanOptions {
+                    size: args.size,
+                    knobs: vec![],
+                },
+            )? {
+                job.plugin = pi;
+                job.samples = Some(samples);
+                jobs.push(job);
+            }
+        }
+        if p.tessellator.is_some() {
+            let suite = plan::TessSuite {
+                name: "stability",
+                scenes: &case_idx,
+                settings: &[],
+                measure_error: true,
+            };
+            jobs.extend(plan::plan_tessellation(
+                &[(pi, p)],
+                &scenes,
+                &suite,
+                &[],
+                0,
+            )?);
+        }
+    }
+    for (i, job) in jobs.iter_mut().enumerate() {
+        job.label.job = crate::run::protocol::JobId(i as u64);
+        if job.label.suite == "render" {
+            job.label.suite = "stability".into();
+        }
+    }
+    let info = tool_run_info(
+        run_id,
+        serde_json::json!({ "assets": hard, "size": args.size }),
+        &plugins,
+        &[],
+    );
+    info.write(&run_dir)?;
+    let options = RunOptions {
+        timeout: Duration::from_secs(args.timeout.max(1)),
+        init: InitOptions {
+            system_fonts: true,
+            ..Default::default()
+        },
+        save_images: true,
+        accuracy: true,
+        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        scene_options,
+        tess_samples: 3,
+        tess_budget_ms: 200,
+        memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
+        ..RunOptions::new(run_dir.clone(), samples)
+    };
+    let rows = run_tool_jobs_on(&plugins, &scenes, &jobs, options, args.jobs.get())?;
+    // Verdicts on the hard cases.
+    let mut w = csv::Writer::from_path(run_dir.join("stability.csv"))?;
+    w.write_record([
+        "plugin",
+        "role",
+        "case",
+        "status",
+        "verdict",
+        "mae",
+        "differing_share",
+        "area_violations",
+        "area_worst_diff",
+        "nan_or_bad_output",
+    ])?;
+    let mut table: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| !r.label.scene.starts_with("metamorphic/"))
+    {
+        // Render jobs have an output size; tessellation jobs do not.
+        let (role, verdict) = if r.label.width > 0 {
+            ("renderer", st::render_verdict(r))
+        } else {
+            ("tessellator", st::tess_verdict(r))
+        };
+        w.write_record([
+            r.label.plugin.clone(),
+            role.to_string(),
+            r.label.scene.clone(),
+            r.status.clone(),
+            verdict.clone(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.4}", a.mae))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.5}", a.differing_share))
+                .unwrap_or_default(),
+            r.area
+                .as_ref()
+                .map(|a| a.violations.to_string())
+                .unwrap_or_default(),
+            r.area
+                .as_ref()
+                .map(|a| format!("{:.6}", a.worst_diff))
+                .unwrap_or_default(),
+            (r.status_kind == "invalid output").to_string(),
+        ])?;
+        table
+            .entry(r.label.scene.clone())
+            .or_default()
+            .insert(r.label.plugin.clone(), verdict);
+    }
+    // Metamorphic checks: each variant against the same plugin's base rendering.
+    let mut breakdowns = Vec::new();
+    for p in plugins.iter().filter_map(|p| p.renderer.as_ref()) {
+        let name = p.name.to_string();
+        let image = |scene: &str| -> Option<crate::analyze::image::Rgba> {
+            let r = rows
+                .iter()
+                .find(|r| r.label.plugin == name && r.label.scene == scene && r.is_ok())?;
+            crate::imagefile::read(&run_dir.join(r.image.as_ref()?)).ok()
+        };
+        let Some(base) = image("metamorphic/base.svg") else {
+            breakdowns.push(format!("{name}: the base scene did not render"));
+            continue;
+        };
+        let steps = |labels: Vec<(String, String)>| -> Vec<(String, Option<crate::analyze::image::ImageDiff>)> {
+            labels
+                .into_iter()
+                .map(|(label, scene)| {
+                    let d = image(&scene).and_then(|img| crate::analyze::image::compare(&base, &img, 1).ok());
+                    (label, d)
+                })
+                .collect()
+        };
+        let translate = steps(
+            st::TRANSLATIONS
+                .iter()
+                .map(|k| {
+                    (
+                        format!("d = 1e{k}"),
+                        format!("metamorphic/translate-1e{k}.svg"),
+                    )
+                })
+                .collect(),
+        );
+        let up = steps(
+            st::SCALES
+                .iter()
+                .filter(|k| **k > 0)
+                .map(|k| {
+                    (
+                        format!("scale 1e{k}"),
+                        format!("metamorphic/scale-1e{k}.svg"),
+                    )
+                })
+                .collect(),
+        );
+        let down = steps(
+            st::SCALES
+                .iter()
+                .rev()
+                .filter(|k| **k < 0)
+                .map(|k| {
+                    (
+                        format!("scale 1e{k}"),
+                        format!("metamorphic/scale-1e{k}.svg"),
+                    )
+                })
+                .collect(),
+        );
+        for (kind, s) in [
+            ("translate", &translate),
+            ("scale up", &up),
+            ("scale down", &down),
+        ] {
+            for (label, d) in s.iter() {
+                w.write_record([
+                    name.clone(),
+                    "renderer".into(),
+                    format!("metamorphic {label}"),
+                    if d.is_some() {
+                        "ok".into()
+                    } else {
+                        "failed".into()
+                    },
+                    match d {
+                        Some(d) if st::meta_pass(d) => "same".into(),
+                        Some(_) => "differs".into(),
+                        None => "failed".into(),
+                    },
+                    d.as_ref()
+                        .map(|d| format!("{:.4}", d.mae))
+                        .unwrap_or_default(),
+                    d.as_ref()
+                        .map(|d| format!("{:.5}", d.differing_share))
+                        .unwrap_or_default(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                ])?;
+            }
+            breakdowns.push(format!("{name}: {kind}: {}", st::breakdown(s)));
+        }
+    }
+    w.flush()?;
+    let names: Vec<String> = plugins
+        .iter()
+        .flat_map(|p| {
+            [
+                p.renderer.as_ref().map(|r| r.name.to_string()),
+                p.tessellator.as_ref().map(|t| t.name.to_string()),
+            ]
+        })
+        .flatten()
+        .collect();
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut header = vec!["case".to_string()];
+    header.extend(names.iter().cloned());
+    t.set_header(header);
+    for (case, verdicts) in &table {
+        let mut row = vec![case.clone()];
+        row.extend(names.iter().map(|n| {
+            let v = verdicts.get(n).cloned().unwrap_or_else(|| "-".into());
+            if v.chars().count() > 48 {
+                v.chars().take(45).collect::<String>() + "..."
+            } else {
+                v
+            }
+        }));
+        t.add_row(row);
+    }
+    println!("{t}");
+    for b in &breakdowns {
+        println!("{b}");
+    }
+    println!(
+        "stable: at most {}% of pixels visibly off the reference (a channel off by more than {} of 255, at full and half resolution, unmatched one pixel away); tessellations conserve each fill's exact area within perimeter x (tolerance + 4 ulps); metamorphic: within {}% and {}% of the untransformed rendering",
+        st::STABLE_PIXELS * 100.0,
+        crate::analyze::image::LARGE_DIFF,
+        st::META_MAE * 100.0,
+        st::META_PIXELS * 100.0
+    );
+    finish_run_info(info, &run_dir)?;
+    println!("results: {}", run_dir.display());
+    Ok(())
 }

@@ -1,0 +1,239 @@
+//! The small commands: `list`, `scenes`, `generate`, `compare`.
+
+use anyhow::{Context, Result};
+
+use crate::cli::*;
+use crate::run::plan;
+use crate::scene::generate::{self, GenerateOptions};
+use crate::suite::options::*;
+
+pub(crate) fn parse_fraction(s: &str) -> Result<f64, String> {
+    let v = match s.strip_suffix('%') {
+        Some(p) => p.trim().parse::<f64>().map(|v| v / 100.0),
+        None => s.trim().parse::<f64>(),
+    }
+    .map_err(|_| format!("`{s}` is not a fraction (5% or 0.05)"))?;
+    if !(v > 0.0 && v < 10.0) {
+        return Err(format!("{s} is outside 0 < t < 1000%"));
+    }
+    Ok(v)
+}
+
+pub(crate) fn compare_runs(args: &CompareArgs) -> Result<()> {
+    let (old_rows, old_info) = crate::report::compare::read_run(&args.old)?;
+    let (new_rows, new_info) = crate::report::compare::read_run(&args.new)?;
+    for c in crate::report::compare::caveats(&old_info, &new_info) {
+        eprintln!("host: warning: {c}");
+    }
+    let th = crate::report::compare::Thresholds {
+        time: args.threshold,
+        accuracy_pct: args.accuracy_threshold,
+        resamples: crate::analyze::BOOTSTRAP_RESAMPLES,
+        judge_noisy: args.judge_noisy,
+    };
+    let c = crate::report::compare::compare(&old_rows, &new_rows, th);
+    print!("{}", crate::report::compare::render(&c, th, args.all));
+    if let Some(path) = &args.csv {
+        crate::report::compare::write_csv(path, &c)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if c.regressed() {
+        std::process::exit(3);
+    }
+    Ok(())
+}
+
+pub(crate) fn generate_files(args: &GenerateArgs) -> Result<()> {
+    let one = args.counts.len() == 1 && args.out.extension().is_some();
+    if !one {
+        std::fs::create_dir_all(&args.out)
+            .with_context(|| format!("cannot create {}", args.out.display()))?;
+    }
+    for &n in &args.counts {
+        let options = GenerateOptions {
+            kind: args.kind,
+            count: n,
+            seed: args.seed,
+            size: args.size,
+            scale: args.scale,
+            layout: args.layout,
+        };
+        let path = if one {
+            args.out.clone()
+        } else {
+            args.out.join(format!("{}-{n}.svg", args.kind.name()))
+        };
+        std::fs::write(&path, generate::generate(&options))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        println!("{}", path.display());
+    }
+    Ok(())
+}
+
+pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
+    let reg = plugin_args.registry(&[]);
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    t.set_header(["name", "role", "kind", "input", "version", "file"]);
+    for p in &reg.plugins {
+        let file = p.path.display().to_string();
+        if let Some(r) = &p.renderer {
+            t.add_row([
+                r.name.to_string(),
+                "renderer".into(),
+                r.kind.name().into(),
+                r.input.name().into(),
+                r.version.to_string(),
+                file.clone(),
+            ]);
+        }
+        if let Some(tess) = &p.tessellator {
+            t.add_row([
+                tess.name.to_string(),
+                "tessellator".into(),
+                "cpu".into(),
+                "scene".into(),
+                tess.version.to_string(),
+                file.clone(),
+            ]);
+        }
+        if let Some(m) = &p.monitor {
+            t.add_row([
+                m.name.to_string(),
+                "monitor".into(),
+                "-".into(),
+                "-".into(),
+                m.version.to_string(),
+                file.clone(),
+            ]);
+        }
+    }
+    if reg.plugins.is_empty() {
+        println!("no plugins found (build them with `cargo build --release --workspace`)");
+    } else {
+        println!("{t}");
+    }
+    if args.verbose {
+        for p in &reg.plugins {
+            if let Some(r) = &p.renderer {
+                println!("\n{} features: {}", r.name, r.features);
+                for k in r.knobs.iter() {
+                    println!(
+                        "  knob {} = {} ({})  {}",
+                        k.name,
+                        k.kind.default_value(),
+                        knob_range(&k.kind),
+                        k.doc
+                    );
+                }
+            }
+            if let Some(tess) = &p.tessellator {
+                println!(
+                    "\n{} tessellates: fill {}, stroke {}",
+                    tess.name, tess.fill, tess.stroke
+                );
+                for k in tess.knobs.iter() {
+                    println!(
+                        "  knob {} = {} ({})  {}",
+                        k.name,
+                        k.kind.default_value(),
+                        knob_range(&k.kind),
+                        k.doc
+                    );
+                }
+            }
+            if let Some(m) = &p.monitor {
+                let channels: Vec<&str> = m.channels.iter().map(|c| c.as_str()).collect();
+                println!(
+                    "\n{} monitors: {} (suggested {} Hz: --monitor {}={}hz)",
+                    m.name,
+                    channels.join(", "),
+                    m.default_hz,
+                    m.name,
+                    m.default_hz
+                );
+            }
+        }
+    }
+    for r in &reg.refused {
+        println!("refused: {}: {}", r.path.display(), r.error);
+    }
+    let not_built: Vec<_> = crate::load::discover::system_plugins()
+        .into_iter()
+        .filter(|p| !p.built)
+        .collect();
+    if !not_built.is_empty() {
+        let names: Vec<&str> = not_built.iter().map(|p| p.name.as_str()).collect();
+        let mut apt: Vec<&str> = not_built
+            .iter()
+            .flat_map(|p| p.apt.split_whitespace())
+            .collect();
+        apt.sort();
+        apt.dedup();
+        println!(
+            "not built: {} (apt-get install -y {}, then host/contrib/build-system-plugins.sh; see README, More renderers)",
+            names.join(", "),
+            apt.join(" ")
+        );
+    }
+    Ok(())
+}
+
+pub(crate) fn knob_range(kind: &vgpu_plugin_api::KnobKind) -> String {
+    use vgpu_plugin_api::KnobKind as K;
+    match kind {
+        K::Bool { .. } => "on/off".into(),
+        K::Int { choices, .. } => choices
+            .iter()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join("/"),
+        K::Float { min, max, .. } => format!("{min} ..= {max}"),
+        K::Choice { choices, .. } => choices
+            .iter()
+            .map(|c| c.to_string())
+            .collect::<Vec<_>>()
+            .join("/"),
+    }
+}
+
+pub(crate) fn scenes(args: &ScenesArgs) -> Result<()> {
+    let files = plan::scene_files(&args.scenes.roots()?);
+    let entries = plan::load_scenes(&files, &args.scenes.options());
+    let mut t = comfy_table::Table::new();
+    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut header = vec!["scene", "size", "paths", "commands", "status"];
+    if args.features {
+        header.push("features");
+    }
+    t.set_header(header);
+    for e in &entries {
+        let mut row = match &e.loaded {
+            Ok(s) => vec![
+                e.name.clone(),
+                format!("{} x {}", s.scene.width, s.scene.height),
+                s.scene.paths.len().to_string(),
+                s.scene.commands.len().to_string(),
+                "ok".to_string(),
+            ],
+            Err(err) => vec![
+                e.name.clone(),
+                "-".into(),
+                "-".into(),
+                "-".into(),
+                format!("error: {err}"),
+            ],
+        };
+        if args.features {
+            row.push(
+                e.loaded
+                    .as_ref()
+                    .map(|s| s.scene.features.to_string())
+                    .unwrap_or_default(),
+            );
+        }
+        t.add_row(row);
+    }
+    println!("{t}");
+    Ok(())
+}

@@ -1,0 +1,249 @@
+//! The file reporter: writes `run.json`'s rows to `measurements.jsonl` and `frames.csv` as jobs
+//! finish, and at the end every CSV, the worst diffs and the profile of the scenes.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+
+use crate::measure::Row;
+use crate::report::csvfiles::{write_summary_csv, write_sweep, write_tessellation_csvs};
+use crate::report::write_rgba_png;
+use crate::run::event::{Event, Reporter};
+use crate::scene::Profile;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Writes the results folder as rows arrive: `measurements.jsonl` and `frames.csv` per row
+/// (flushed before the next job starts), `summary.csv` at the end.
+pub struct FileReporter {
+    run_dir: PathBuf,
+    /// Per monitor: its CSV and the channel columns of its header.
+    monitors: BTreeMap<String, (csv::Writer<File>, Vec<String>)>,
+    jsonl: BufWriter<File>,
+    frames: csv::Writer<File>,
+    /// The first write error, if any: reported once at the end.
+    pub error: Option<String>,
+}
+
+impl FileReporter {
+    /// Opens the files in `run_dir`, empty.
+    pub fn create(run_dir: &Path) -> std::io::Result<FileReporter> {
+        FileReporter::resume(run_dir, &[])
+    }
+
+    /// Opens the files of a run being resumed: `measurements.jsonl` (already cut back to its
+    /// complete rows, see [`read_rows`]) is appended to, `frames.csv` is rebuilt from `done`.
+    pub fn resume(run_dir: &Path, done: &[Row]) -> std::io::Result<FileReporter> {
+        let jsonl = BufWriter::new(
+            File::options()
+                .create(true)
+                .append(true)
+                .open(run_dir.join("measurements.jsonl"))?,
+        );
+        let mut frames = csv::Writer::from_path(run_dir.join("frames.csv"))?;
+        frames.write_record(["job", "plugin", "scene", "frame", "ns"])?;
+        let mut me = FileReporter {
+            run_dir: run_dir.to_path_buf(),
+            monitors: BTreeMap::new(),
+            jsonl,
+            frames,
+            error: None,
+        };
+        for row in done {
+            me.write_frames(row)?;
+        }
+        me.frames.flush()?;
+        Ok(me)
+    }
+
+    fn write_frames(&mut self, row: &Row) -> std::io::Result<()> {
+        for (i, ns) in row.frames_ns.iter().enumerate() {
+            self.frames.write_record([
+                row.label.job.0.to_string(),
+                row.label.plugin.clone(),
+                row.label.scene.clone(),
+                i.to_string(),
+                ns.to_string(),
+            ])?;
+        }
+        Ok(())
+    }
+
+    fn write_row(&mut self, row: &Row) -> std::io::Result<()> {
+        serde_json::to_writer(&mut self.jsonl, row)?;
+        self.jsonl.write_all(b"\n")?;
+        self.jsonl.flush()?;
+        self.jsonl.get_ref().sync_data()?;
+        self.write_frames(row)?;
+        self.frames.flush()
+    }
+
+    /// Appends one job's samples to `monitors/<monitor>.csv` (timestamp, job, values).
+    fn write_monitor(
+        &mut self,
+        row: &Row,
+        samples: &[crate::run::monitor::MonitorSample],
+    ) -> std::io::Result<()> {
+        for s in samples {
+            if !self.monitors.contains_key(&s.monitor) {
+                let dir = self.run_dir.join("monitors");
+                std::fs::create_dir_all(&dir)?;
+                let path = dir.join(format!("{}.csv", s.monitor));
+                // A resumed run appends under the header it already has.
+                let existing = File::open(&path).ok().and_then(|f| {
+                    use std::io::BufRead;
+                    let header = std::io::BufReader::new(f).lines().next()?.ok()?;
+                    Some(
+                        header
+                            .split(',')
+                            .skip(5)
+                            .map(str::to_string)
+                            .collect::<Vec<_>>(),
+                    )
+                });
+                let file = File::options().create(true).append(true).open(&path)?;
+                let mut w = csv::WriterBuilder::new().flexible(true).from_writer(file);
+                let channels = match existing {
+                    Some(c) => c,
+                    None => {
+                        let channels: Vec<String> = s.values.iter().map(|v| v.0.clone()).collect();
+                        let mut header = vec![
+                            "job".to_string(),
+                            "plugin".into(),
+                            "scene".into(),
+                            "due_ms".into(),
+                            "late_ms".into(),
+                        ];
+                        header.extend(channels.iter().cloned());
+                        w.write_record(&header)?;
+                        channels
+                    }
+                };
+                self.monitors.insert(s.monitor.clone(), (w, channels));
+            }
+            let (w, channels) = self.monitors.get_mut(&s.monitor).expect("inserted above");
+            let mut rec = vec![
+                row.label.job.0.to_string(),
+                row.label.plugin.clone(),
+                row.label.scene.clone(),
+                format!("{:.3}", s.due_ms),
+                format!("{:.3}", s.late_ms),
+            ];
+            // Each value under its own column; a channel missing from a sample stays empty.
+            rec.extend(channels.iter().map(|c| {
+                s.values
+                    .iter()
+                    .find(|v| &v.0 == c)
+                    .map(|v| format!("{:.3}", v.1))
+                    .unwrap_or_default()
+            }));
+            w.write_record(&rec)?;
+        }
+        for (w, _) in self.monitors.values_mut() {
+            w.flush()?;
+        }
+        Ok(())
+    }
+
+    fn note(&mut self, r: std::io::Result<()>) {
+        if let Err(e) = r {
+            self.error.get_or_insert_with(|| e.to_string());
+        }
+    }
+}
+
+/// Writes `images/<plugin>/<scene>.diff.png` (reference | diff mask | output) for the `n`
+/// render jobs of each plugin with the largest mean error against the reference.
+pub fn write_worst_diffs(run_dir: &Path, rows: &[Row], n: usize) -> std::io::Result<()> {
+    let mut by_plugin: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.accuracy.as_ref().is_some_and(|a| a.differing > 0))
+    {
+        by_plugin.entry(&r.label.plugin).or_default().push(r);
+    }
+    for (_, mut list) in by_plugin {
+        list.sort_by(|a, b| {
+            let e = |r: &Row| r.accuracy.as_ref().map(|a| a.mae).unwrap_or(0.0);
+            e(b).total_cmp(&e(a))
+        });
+        for r in list.into_iter().take(n) {
+            let Some(image) = &r.image else { continue };
+            let out_path = run_dir.join(image);
+            let out = crate::imagefile::read(&out_path)?;
+            let stem = r.label.scene.replace(['/', '\\'], "__");
+            let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");
+            let reference = run_dir
+                .join("references")
+                .join(format!("{stem}-{}x{}.png", out.width, out.height));
+            let Ok(reference) = crate::imagefile::read(&reference) else {
+                continue;
+            };
+            if let Ok(d) = crate::analyze::image::diff_image(&reference, &out, 1) {
+                let path = out_path.with_extension("diff.png");
+                write_rgba_png(&path, d.width, d.height, &d.data)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A scene's line of `profile.csv`.
+pub struct ProfileLine<'a> {
+    /// Scene name.
+    pub scene: &'a str,
+    /// Its profile, if it loaded.
+    pub profile: Option<Profile>,
+    /// Its features.
+    pub features: Vec<String>,
+}
+
+/// Writes `profile.csv`: paths, verbs by type, points and features of every scene.
+pub fn write_profile_csv(path: &Path, lines: &[ProfileLine<'_>]) -> std::io::Result<()> {
+    let mut w = csv::Writer::from_path(path)?;
+    w.write_record([
+        "scene", "paths", "draws", "M", "L", "Q", "C", "Z", "points", "features",
+    ])?;
+    for l in lines {
+        let p = l.profile.as_ref();
+        let f = |g: fn(&Profile) -> usize| p.map(|p| g(p).to_string()).unwrap_or_default();
+        w.write_record([
+            l.scene.to_string(),
+            f(|p| p.paths),
+            f(|p| p.draws),
+            f(|p| p.move_to),
+            f(|p| p.line_to),
+            f(|p| p.quad_to),
+            f(|p| p.cubic_to),
+            f(|p| p.close),
+            f(|p| p.points),
+            l.features.join(" "),
+        ])?;
+    }
+    w.flush()
+}
+
+impl Reporter for FileReporter {
+    fn event(&mut self, event: &Event<'_>) {
+        match event {
+            Event::JobFinished { row } => {
+                let r = self.write_row(row);
+                self.note(r);
+            }
+            Event::Monitored { row, samples } => {
+                let r = self.write_monitor(row, samples);
+                self.note(r);
+            }
+            Event::RunFinished { rows, .. } => {
+                let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
+                self.note(r);
+                let r = write_worst_diffs(&self.run_dir, rows, 3);
+                self.note(r);
+                let r = write_sweep(&self.run_dir, rows);
+                self.note(r);
+                let r = write_tessellation_csvs(&self.run_dir, rows);
+                self.note(r);
+            }
+            _ => {}
+        }
+    }
+}

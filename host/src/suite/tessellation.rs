@@ -1,0 +1,89 @@
+//! The tessellation suites' planning: the scaling suite's counts, layouts and generated scenes,
+//! and the tolerance sweep's values.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use serde::{Deserialize, Serialize};
+
+use crate::run::plan;
+use crate::scene::generate::{self, GenerateOptions, Primitive};
+use crate::suite::options::*;
+
+/// Which generator layouts the scaling suite uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ScalingLayout {
+    /// Random placement, every primitive the same size.
+    Random,
+    /// The thesis' shrinking grid.
+    Thesis,
+    /// Both, side by side.
+    Both,
+}
+
+/// The tolerances of the tolerance sweep.
+pub const TOLERANCE_SWEEP: [f64; 7] = [1.0, 0.5, 0.25, 0.1, 0.05, 0.01, 0.001];
+
+/// Primitive counts of the scaling suite: a low series 1..1000 and a high series 1000..max,
+/// log-spaced (1, 2, 5 per decade).
+pub fn scaling_counts(max: usize) -> Vec<usize> {
+    let mut out = vec![];
+    let mut decade = 1usize;
+    while decade <= max {
+        for m in [1, 2, 5] {
+            let n = decade * m;
+            if n <= max {
+                out.push(n);
+            }
+        }
+        decade *= 10;
+    }
+    out
+}
+
+/// Generates scenes of each kind and count into `dir` and loads them into `scenes`; returns
+/// their indices.
+pub(crate) fn generated_scenes(
+    dir: &Path,
+    counts: &[usize],
+    kinds: &[(Primitive, generate::Layout)],
+    seed: u64,
+    scene_args: &SceneArgs,
+    scenes: &mut Vec<plan::SceneEntry>,
+) -> Result<Vec<usize>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut files = vec![];
+    let mut meta = vec![];
+    for &(kind, layout) in kinds {
+        let mut seen = std::collections::BTreeSet::new();
+        for &n in counts {
+            // The thesis grid draws floor(sqrt n)^2: counts that draw the same are one scene.
+            let drawn = layout.drawn(n);
+            if drawn == 0 || !seen.insert(drawn) {
+                continue;
+            }
+            let label = plan::primitive_label(kind, layout);
+            let path = dir.join(format!("{label}-{drawn}.svg"));
+            let options = GenerateOptions {
+                layout,
+                ..GenerateOptions::new(kind, drawn, seed)
+            };
+            std::fs::write(&path, generate::generate(&options))
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            let name = format!(
+                "{}/{label}-{drawn}.svg",
+                dir.file_name().unwrap_or_default().to_string_lossy(),
+            );
+            files.push((name, path));
+            meta.push((kind, drawn, layout));
+        }
+    }
+    let first = scenes.len();
+    let mut loaded = plan::load_scenes(&files, &scene_args.options());
+    for (entry, m) in loaded.iter_mut().zip(meta) {
+        entry.generated = Some(m);
+    }
+    scenes.extend(loaded);
+    Ok((first..scenes.len()).collect())
+}
