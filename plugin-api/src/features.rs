@@ -18,7 +18,7 @@ const BLEND_BASE: u8 = 32;
 /// First bit of the filter kinds (`FILTER_BASE + kind`).
 const FILTER_BASE: u8 = 64;
 
-#[allow(
+#[expect(
     missing_docs,
     reason = "each constant is documented by its name in `name()`"
 )]

@@ -29,12 +29,12 @@ pub mod guard;
 mod common;
 mod features;
 mod module;
-#[allow(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
+#[expect(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
 mod monitor;
-#[allow(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
+#[expect(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
 mod renderer;
 mod scene;
-#[allow(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
+#[expect(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
 mod tessellator;
 
 pub use common::{

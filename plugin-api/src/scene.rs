@@ -338,7 +338,7 @@ pub struct Stroke {
 #[derive(StableAbi, Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct BlendMode(pub u8);
 
-#[allow(missing_docs, reason = "the names are the CSS blend modes")]
+#[expect(missing_docs, reason = "the names are the CSS blend modes")]
 impl BlendMode {
     pub const NORMAL: BlendMode = BlendMode(0);
     pub const MULTIPLY: BlendMode = BlendMode(1);
@@ -496,7 +496,7 @@ pub struct Pattern {
 #[derive(StableAbi, Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct FilterKind(pub u8);
 
-#[allow(missing_docs, reason = "the names are the SVG filter primitives")]
+#[expect(missing_docs, reason = "the names are the SVG filter primitives")]
 impl FilterKind {
     pub const BLEND: FilterKind = FilterKind(0);
     pub const COLOR_MATRIX: FilterKind = FilterKind(1);

@@ -9,6 +9,7 @@ mod cplugin;
 mod effects;
 mod faults;
 mod gpu;
+mod layout;
 mod list;
 mod monitors;
 mod nvtx;

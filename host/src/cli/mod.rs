@@ -182,7 +182,7 @@ pub fn execute(cli: Cli) -> Result<()> {
     if cli.plugins.no_sandbox {
         crate::run::sandbox::disable();
     }
-    crate::run::runner::set_randomize_layout(cli.plugins.randomize_layout);
+    crate::run::process::child::set_randomize_layout(cli.plugins.randomize_layout);
     if !matches!(cli.command, Commands::Worker(_)) {
         crate::run::process::adopt_orphans();
     }

@@ -5,11 +5,13 @@
 //! plugin for every later path. Libraries are never unloaded.
 
 pub mod discover;
+
 pub mod cabi;
+pub mod error;
 
 use std::path::{Path, PathBuf};
 
-use abi_stable::library::{lib_header_from_path, LibraryError};
+use abi_stable::library::lib_header_from_path;
 use abi_stable::std_types::RResult;
 use vgpu_plugin_api::{
     MonitorBox, MonitorInfo, PluginModuleRef, RendererBox, RendererInfo, TessellatorBox,
@@ -23,83 +25,10 @@ use std::time::Duration;
 use serde::{Deserialize, Serialize};
 
 use crate::load::discover::{Origin, PluginCandidate};
+use crate::load::error::{map_library_error, LoadError};
 
 /// How long loading one plugin in a probe process may take.
 pub const PROBE_TIMEOUT: Duration = Duration::from_secs(20);
-
-/// Why a file was refused.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, Serialize, Deserialize)]
-pub enum LoadError {
-    /// Nothing readable at the path (e.g. a dangling symbolic link).
-    #[error("no such file (dangling link?)")]
-    Missing,
-    /// The path is a folder.
-    #[error("is a directory, not a shared library")]
-    Directory,
-    /// The dynamic loader refused it.
-    #[error("not a shared library: {detail}")]
-    NotSharedLibrary {
-        /// The loader's message.
-        detail: String,
-    },
-    /// A shared library without the vgpu root module.
-    #[error("not a vgpu plugin: exports neither an abi_stable root module nor vgpu_plugin_entry")]
-    NotAPlugin,
-    /// Built against another plugin-api version.
-    #[error(
-        "ABI version mismatch: host speaks plugin-api {expected}, plugin was built against {found}"
-    )]
-    AbiMismatch {
-        /// The host's plugin-api version.
-        expected: String,
-        /// The plugin's plugin-api version.
-        found: String,
-    },
-    /// A C plugin whose table has a version this host does not read.
-    #[error("C ABI version mismatch: host reads vgpu_plugin_v1 and vgpu_plugin_v2 tables (versions 1 and 2), plugin's table is version {found}")]
-    CAbiMismatch {
-        /// The plugin's table version.
-        found: u32,
-    },
-    /// The library needs a symbol that nothing loaded provides.
-    #[error("unresolved symbol `{symbol}`: the library was linked without one of its libraries (e.g. -lcairo)")]
-    UnresolvedSymbol {
-        /// The symbol the dynamic loader could not bind.
-        symbol: String,
-    },
-    /// A C plugin whose table is malformed.
-    #[error("bad C plugin table: {detail}")]
-    CTable {
-        /// What is wrong.
-        detail: String,
-    },
-    /// Same version number but the types differ.
-    #[error("ABI layout mismatch: {detail}")]
-    AbiLayout {
-        /// The last `Error:` line of abi_stable's report.
-        detail: String,
-    },
-    /// The plugin's factory or `info()` failed.
-    #[error("{role} factory failed: {message}")]
-    Factory {
-        /// `renderer`, `tessellator` or `monitor`.
-        role: String,
-        /// The plugin's message.
-        message: String,
-    },
-    /// `info()` gave an empty name.
-    #[error("plugin reports an empty name")]
-    EmptyName,
-    /// The root module exports no factory at all.
-    #[error("plugin provides no renderer, tessellator or monitor")]
-    Empty,
-    /// The probe process that loaded it died or hung.
-    #[error("crashed while loading: {status}")]
-    ProbeFailed {
-        /// How it ended (`SIGSEGV`, `timed out after 20 s`, ...).
-        status: String,
-    },
-}
 
 /// A file that was refused, with the reason.
 #[derive(Debug, Clone)]
@@ -149,45 +78,6 @@ impl std::fmt::Debug for LoadedPlugin {
                 &self.tessellator.as_ref().map(|t| t.name.as_str()),
             )
             .finish()
-    }
-}
-
-/// The last line of a long abi_stable report that starts with `Error:`, or its last line.
-fn essential_line(report: &str) -> String {
-    let lines: Vec<&str> = report
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect();
-    lines
-        .iter()
-        .rev()
-        .find(|l| l.starts_with("Error:"))
-        .or(lines.last())
-        .map(|l| l.to_string())
-        .unwrap_or_default()
-}
-
-fn map_library_error(err: LibraryError) -> LoadError {
-    match err {
-        LibraryError::OpenError { err, .. } => {
-            // dlerror repeats the path; keep what follows it.
-            let text = err.to_string();
-            let detail = text.rsplit(": ").next().unwrap_or(&text).to_string();
-            LoadError::NotSharedLibrary { detail }
-        }
-        LibraryError::GetSymbolError { .. } => LoadError::NotAPlugin,
-        LibraryError::IncompatibleVersionNumber {
-            expected_version,
-            actual_version,
-            ..
-        } => LoadError::AbiMismatch {
-            expected: expected_version.to_string(),
-            found: actual_version.to_string(),
-        },
-        other => LoadError::AbiLayout {
-            detail: essential_line(&other.to_string()),
-        },
     }
 }
 
@@ -450,7 +340,7 @@ pub fn load(candidate: &PluginCandidate) -> Result<LoadedPlugin, LoadError> {
         }),
         Some(Err(e)) => Err(e),
         None => Err(failed(
-            crate::run::runner::status_from_exit(status).to_string(),
+            crate::run::process::child::status_from_exit(status).to_string(),
         )),
     }
 }
@@ -664,6 +554,7 @@ pub fn host_abi_version() -> &'static str {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::load::error::essential_line;
 
     #[test]
     fn keeps_the_last_error_line_of_a_long_report() {

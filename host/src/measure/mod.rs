@@ -1,6 +1,6 @@
 //! Measurement rows: a job's raw samples (or its failure) become one [`Row`] with estimates.
 
-pub mod reference;
+pub mod records;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -253,7 +253,7 @@ pub struct Row {
     pub area: Option<AreaCheck>,
     /// What the monitors saw (when any ran).
     #[serde(default)]
-    pub monitor: Option<crate::run::monitor::MonitorSummary>,
+    pub monitor: Option<crate::measure::records::MonitorSummary>,
     /// Set when a host-side analysis of the row ran past its budget and was skipped.
     #[serde(default)]
     pub analysis: Option<String>,
@@ -267,7 +267,7 @@ pub struct Row {
     pub noisy: Option<String>,
     /// What the machine did during the job (load, other processes, steal).
     #[serde(default)]
-    pub interference: Option<crate::run::noise::Interference>,
+    pub interference: Option<crate::measure::records::Interference>,
     /// A hash of the last frame's pixels (sweeps see settings that render the same).
     #[serde(default)]
     pub frame_hash: Option<String>,

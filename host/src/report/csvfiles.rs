@@ -13,7 +13,7 @@ pub(crate) fn ms(ns: f64) -> String {
 
 pub(crate) fn monitor_field(
     r: &Row,
-    f: impl Fn(&crate::run::monitor::MonitorSummary) -> Option<String>,
+    f: impl Fn(&crate::measure::records::MonitorSummary) -> Option<String>,
 ) -> String {
     r.monitor.as_ref().and_then(f).unwrap_or_default()
 }

@@ -6,7 +6,6 @@ use std::io::{BufWriter, Write};
 
 use crate::measure::Row;
 use crate::report::csvfiles::{write_summary_csv, write_sweep, write_tessellation_csvs};
-use crate::report::write_rgba_png;
 use crate::run::event::{Event, Reporter};
 use crate::scene::Profile;
 use std::collections::BTreeMap;
@@ -180,7 +179,7 @@ pub fn write_worst_diffs(run_dir: &Path, rows: &[Row], n: usize) -> std::io::Res
             };
             if let Ok(d) = crate::analyze::image::diff_image(&reference, &out, 1) {
                 let path = out_path.with_extension("diff.png");
-                write_rgba_png(&path, d.width, d.height, &d.data)?;
+                crate::imagefile::write(&path, d.width, d.height, &d.data)?;
             }
         }
     }

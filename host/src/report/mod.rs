@@ -26,11 +26,6 @@ use std::io::{BufWriter, Write};
 
 use crate::measure::Row;
 
-/// Writes straight-alpha RGBA8 as a PNG file.
-pub fn write_rgba_png(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std::io::Result<()> {
-    crate::imagefile::write(path, width, height, rgba)
-}
-
 /// A plugin as recorded in `run.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PluginRecord {
@@ -106,7 +101,7 @@ pub struct RunInfo {
     /// The host's own cost, measured at the end of the run (`host run`; `--no-host-cost`
     /// skips it).
     #[serde(default)]
-    pub host_cost: Option<crate::suite::bench::HostCost>,
+    pub host_cost: Option<crate::report::HostCost>,
 }
 
 impl RunInfo {
@@ -182,4 +177,20 @@ pub fn create_run_dir(out: &Path) -> Result<(String, PathBuf)> {
         }
     }
     bail!("cannot find a free run folder name in {}", out.display())
+}
+
+/// The host's own cost, measured beside a run's results.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct HostCost {
+    /// The null plugin's wet frame (ns): an ABI call (frames are timed in batches, so the
+    /// clock reads are divided out).
+    pub null_frame_ns: f64,
+    /// One null-plugin job through a worker already started (ms): request, scene, reply,
+    /// the row's checks.
+    pub job_round_trip_ms: f64,
+    /// resvg's wet-frame median through a worker over the same in this process, on
+    /// `scene`, median of 3 alternating rounds (`None` without resvg or the scene).
+    pub resvg_worker_ratio: Option<f64>,
+    /// The scene of that ratio.
+    pub scene: Option<String>,
 }

@@ -431,7 +431,7 @@ pub fn cpu_split_table(
 /// Per plugin: mean CPU and peak resident memory of its workers, and missed monitor
 /// deadlines (printed only when monitors ran).
 pub fn monitor_lines(rows: &[Row]) {
-    let mut by: BTreeMap<&str, Vec<&crate::run::monitor::MonitorSummary>> = BTreeMap::new();
+    let mut by: BTreeMap<&str, Vec<&crate::measure::records::MonitorSummary>> = BTreeMap::new();
     for r in rows {
         if let Some(m) = &r.monitor {
             by.entry(&r.label.plugin).or_default().push(m);

@@ -9,5 +9,6 @@ pub mod sandbox;
 pub mod noise;
 pub mod monitor;
 pub mod event;
+pub mod reference;
 pub mod runner;
 pub mod worker;

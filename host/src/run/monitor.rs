@@ -15,6 +15,7 @@
 //! Every sample records when it was due and how late it was; a sample later than one period
 //! counts as a missed deadline.
 
+use crate::measure::records::MonitorSummary;
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
 use std::path::{Path, PathBuf};
@@ -120,30 +121,6 @@ pub struct MonitorSample {
     pub values: Vec<(String, f64)>,
 }
 
-/// What the monitors saw during one job.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct MonitorSummary {
-    /// Samples taken.
-    pub samples: usize,
-    /// Samples taken more than one period late, or skipped because of that.
-    pub missed_deadlines: usize,
-    /// Mean CPU use of the worker, % of one core.
-    pub cpu_mean_pct: Option<f64>,
-    /// Peak CPU use of the worker, % of one core.
-    pub cpu_max_pct: Option<f64>,
-    /// Peak resident memory of the worker, bytes.
-    pub rss_peak_bytes: Option<u64>,
-    /// Mean utilisation of the busiest NVIDIA GPU, % (the `gpu` monitor).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gpu_util_mean_pct: Option<f64>,
-    /// Peak memory used on the fullest NVIDIA GPU, bytes (device-wide, every process).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub gpu_mem_peak_bytes: Option<u64>,
-    /// Monitors that stopped during the job, and why.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub failures: Vec<String>,
-}
-
 fn proc_cpu_ticks(pid: u32) -> Option<u64> {
     let text = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
     // Fields after the command name (which may contain spaces) start after the last ')'.
@@ -211,7 +188,7 @@ struct Mem;
 
 impl Source for Mem {
     fn sample(&mut self, pid: u32) -> Result<Values, String> {
-        Ok(crate::run::runner::resident_bytes(pid)
+        Ok(crate::run::process::child::resident_bytes(pid)
             .map(|b| vec![("rss_bytes".to_string(), b as f64)])
             .unwrap_or_default())
     }
@@ -371,9 +348,12 @@ impl Plugin {
     ) -> Result<Plugin, String> {
         let fail = |e: std::io::Error| format!("cannot start its worker: {e}");
         let policy = sandbox.map(|(p, temp)| p.with(file, &[temp]));
-        let mut cmd =
-            crate::run::runner::worker_command(stderr_log, policy.as_ref(), sandbox.map(|s| s.1))
-                .map_err(fail)?;
+        let mut cmd = crate::run::process::child::worker_command(
+            stderr_log,
+            policy.as_ref(),
+            sandbox.map(|s| s.1),
+        )
+        .map_err(fail)?;
         cmd.arg("--monitor").arg("--plugin-file").arg(file);
         let spawned = crate::run::process::Group::spawn(&mut cmd).map_err(fail)?;
         let stdin = spawned.stdin.expect("piped stdin");
@@ -422,7 +402,7 @@ impl Plugin {
         std::thread::sleep(Duration::from_millis(20));
         let ended = match self.group.state() {
             crate::run::process::State::Exited(status) => {
-                Some(crate::run::runner::status_from_exit(status))
+                Some(crate::run::process::child::status_from_exit(status))
             }
             crate::run::process::State::Stopped(sig) => Some(crate::measure::Status::Stopped(
                 crate::run::process::signal_name(sig),

@@ -2,14 +2,15 @@
 //! before and after each job (two small reads each), and from the job's own samples (a drift
 //! between the first and second half), so that a row measured under interference says so.
 
+use crate::measure::records::Interference;
 use std::time::Instant;
-
-use serde::{Deserialize, Serialize};
 
 /// Other processes' CPU use (in cores, averaged over the job) past which a job is noisy.
 pub const OTHERS_CORES: f64 = 0.25;
+
 /// CPU steal (in cores) past which a job is noisy.
 pub const STEAL_CORES: f64 = 0.05;
+
 /// Change between the first and second half's wet medians past which a job is noisy.
 pub const DRIFT: f64 = 0.10;
 
@@ -27,19 +28,6 @@ pub struct Probe {
     worker_ns: Option<u64>,
     /// 1-minute load average.
     load1: f64,
-}
-
-/// What the machine did during a job, recorded in its row.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Interference {
-    /// 1-minute load average before the job.
-    pub load_before: f64,
-    /// ... and after it.
-    pub load_after: f64,
-    /// Other processes' CPU use during the job, in cores (neither the worker nor the host).
-    pub others_cores: f64,
-    /// CPU time stolen by the hypervisor during the job, in cores.
-    pub steal_cores: f64,
 }
 
 fn clock_ticks_ns() -> u64 {

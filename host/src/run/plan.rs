@@ -401,3 +401,14 @@ pub fn plan_tessellation(
     }
     Ok(jobs)
 }
+
+/// The sandbox for a run over `scenes`: on where the kernel has Landlock, unless
+/// `--no-sandbox` ([`crate::run::sandbox::disable`]) said otherwise; the scenes' folders are
+/// readable.
+pub fn sandbox_for(
+    scenes: &[SceneEntry],
+    options: &crate::scene::SceneOptions,
+) -> crate::run::sandbox::Setting {
+    let paths: Vec<std::path::PathBuf> = scenes.iter().map(|e| e.path.clone()).collect();
+    crate::run::sandbox::Setting::for_run(crate::run::sandbox::disabled(), &paths, options)
+}

@@ -254,7 +254,7 @@ pub struct Failure {
 /// A reply from a worker.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(tag = "reply", rename_all = "snake_case")]
-#[allow(
+#[expect(
     clippy::large_enum_variant,
     reason = "one reply per job stage, parsed from JSON: boxing the samples buys nothing"
 )]

@@ -42,16 +42,6 @@ pub enum Setting {
 }
 
 impl Setting {
-    /// The setting for a run over `scenes`: on where the kernel has Landlock, unless
-    /// `--no-sandbox` ([`disable`]) said otherwise.
-    pub fn for_scenes(
-        scenes: &[crate::run::plan::SceneEntry],
-        options: &crate::scene::SceneOptions,
-    ) -> Setting {
-        let paths: Vec<PathBuf> = scenes.iter().map(|s| s.path.clone()).collect();
-        Setting::for_run(disabled(), &paths, options)
-    }
-
     /// The setting for a run: on where the kernel has Landlock, unless `disabled` or a
     /// profiler is attached.
     pub fn for_run(

@@ -59,7 +59,7 @@ pub fn probe(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> 
     let mut channel = BufWriter::new(take_protocol_channel()?);
     let result = match confine(policy) {
         Ok(_) => load::probe(plugin_file),
-        Err(status) => Err(load::LoadError::ProbeFailed { status }),
+        Err(status) => Err(load::error::LoadError::ProbeFailed { status }),
     };
     serde_json::to_writer(&mut channel, &result)?;
     channel.write_all(b"\n")?;
@@ -651,5 +651,5 @@ pub fn write_png(path: &Path, p: &Pixels) -> std::io::Result<()> {
     if p.premultiplied {
         crate::analyze::unpremultiply(&mut data);
     }
-    crate::report::write_rgba_png(path, p.width, p.height, &data)
+    crate::imagefile::write(path, p.width, p.height, &data)
 }

@@ -4,6 +4,7 @@
 //! this process, the same through the resvg plugin in a worker (the `host run` path), and the
 //! null plugin whose calls do nothing (the per-frame cost of the ABI call and the timer).
 
+use crate::report::HostCost;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
@@ -92,7 +93,7 @@ fn worker_round(
     let options = RunOptions {
         timeout: std::time::Duration::from_secs(120),
         sandbox: if sandboxed {
-            crate::run::sandbox::Setting::for_scenes(scenes, &SceneOptions::default())
+            crate::run::plan::sandbox_for(scenes, &SceneOptions::default())
         } else {
             crate::run::sandbox::Setting::Off
         },
@@ -132,22 +133,6 @@ fn tiger_or(scene: &Option<PathBuf>) -> Result<PathBuf> {
             .filter(|p| p.is_file())
             .context("Ghostscript_Tiger.svg not found in ../shared/corpus/thesis; pass --scene"),
     }
-}
-
-/// The host's own cost, measured beside a run's results.
-#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct HostCost {
-    /// The null plugin's wet frame (ns): an ABI call (frames are timed in batches, so the
-    /// clock reads are divided out).
-    pub null_frame_ns: f64,
-    /// One null-plugin job through a worker already started (ms): request, scene, reply,
-    /// the row's checks.
-    pub job_round_trip_ms: f64,
-    /// resvg's wet-frame median through a worker over the same in this process, on
-    /// `scene`, median of 3 alternating rounds (`None` without resvg or the scene).
-    pub resvg_worker_ratio: Option<f64>,
-    /// The scene of that ratio.
-    pub scene: Option<String>,
 }
 
 impl HostCost {
@@ -244,7 +229,7 @@ pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
     let run_options = RunOptions {
         timeout: std::time::Duration::from_secs(60),
         scene_options: options.clone(),
-        sandbox: crate::run::sandbox::Setting::for_scenes(&twice, &options),
+        sandbox: crate::run::plan::sandbox_for(&twice, &options),
         ..RunOptions::new(dir.path().to_path_buf(), samples)
     };
     let mut clock = Clock(Vec::new());
@@ -328,7 +313,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
         samples.wet, args.rounds
     );
-    let sandbox = crate::run::sandbox::Setting::for_scenes(&scenes, &SceneOptions::default());
+    let sandbox = crate::run::plan::sandbox_for(&scenes, &SceneOptions::default());
     let sandboxed = sandbox.policy().is_some();
     println!("sandbox: {}", sandbox.describe());
     let mut t = comfy_table::Table::new();
@@ -549,7 +534,7 @@ fn lyon_worker_round(
         tess_samples: samples,
         tess_warmup: 1,
         tess_budget_ms: u64::MAX / 4,
-        sandbox: crate::run::sandbox::Setting::for_scenes(scenes, &SceneOptions::default()),
+        sandbox: crate::run::plan::sandbox_for(scenes, &SceneOptions::default()),
         ..RunOptions::new(dir.path().to_path_buf(), SampleCounts::default())
     };
     let (rows, _) = Runner::new(plugins, scenes, options)?.run(&jobs, vec![], &mut Silent);

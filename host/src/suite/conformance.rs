@@ -414,7 +414,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         save_images: true,
         scene_options: options.clone(),
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &options),
+        sandbox: crate::run::plan::sandbox_for(&scenes, &options),
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let names: Vec<String> = renderers

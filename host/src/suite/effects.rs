@@ -368,7 +368,7 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
             system_fonts: true,
             ..Default::default()
         },
-        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        sandbox: crate::run::plan::sandbox_for(&scenes, &scene_options),
         scene_options,
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         ..RunOptions::new(run_dir.clone(), samples)

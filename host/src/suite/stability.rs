@@ -282,7 +282,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         },
         save_images: true,
         accuracy: true,
-        sandbox: crate::run::sandbox::Setting::for_scenes(&scenes, &scene_options),
+        sandbox: crate::run::plan::sandbox_for(&scenes, &scene_options),
         scene_options,
         tess_samples: 3,
         tess_budget_ms: 200,

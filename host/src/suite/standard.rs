@@ -447,7 +447,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             (run_dir, info, Vec::new())
         }
     };
-    let sandbox = crate::run::sandbox::Setting::for_scenes(&scenes, &args.scenes.options());
+    let sandbox = crate::run::plan::sandbox_for(&scenes, &args.scenes.options());
     eprintln!("host: sandbox: {}", sandbox.describe());
     info.options.insert("sandbox".into(), sandbox.describe());
     info.write(&run_dir)?;

@@ -20,7 +20,7 @@ use vgpu_plugin_api::{
     SceneInput,
 };
 
-use crate::load::LoadError;
+use crate::load::error::LoadError;
 
 /// The table versions this host reads (`VGPU_C_ABI_V1`, `VGPU_C_ABI_VERSION`).
 pub const C_ABI_VERSIONS: [u32; 2] = [1, 2];

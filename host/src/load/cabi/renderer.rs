@@ -9,7 +9,7 @@ use vgpu_plugin_api::{
 
 use super::ffi::{self, ErrorBuf};
 use super::scene::CScene;
-use crate::load::LoadError;
+use crate::load::error::LoadError;
 
 impl ErrorBuf {
     fn new() -> Self {

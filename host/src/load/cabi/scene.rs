@@ -15,13 +15,13 @@ pub struct CScene {
     pub source: *const Scene,
     paths: Vec<ffi::Path>,
     commands: Vec<ffi::Command>,
-    #[allow(dead_code, reason = "owned: the masks point into these lists")]
+    #[expect(dead_code, reason = "owned: the masks point into these lists")]
     mask_commands: Vec<Vec<ffi::Command>>,
-    #[allow(dead_code, reason = "owned: the clips point into these lists")]
+    #[expect(dead_code, reason = "owned: the clips point into these lists")]
     clip_shapes: Vec<Vec<ffi::ClipShape>>,
     clips: Vec<ffi::Clip>,
     masks: Vec<ffi::Mask>,
-    #[allow(
+    #[expect(
         dead_code,
         reason = "owned: the scene's string pointers point into these"
     )]

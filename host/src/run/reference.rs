@@ -89,7 +89,7 @@ impl References {
             let stem = name.replace(['/', '\\'], "__");
             let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");
             let _ = std::fs::create_dir_all(dir);
-            let _ = crate::report::write_rgba_png(
+            let _ = crate::imagefile::write(
                 &dir.join(format!("{stem}-{width}x{height}.png")),
                 img.width,
                 img.height,

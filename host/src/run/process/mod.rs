@@ -8,6 +8,8 @@
 //! them down too. Only a `SIGKILL` of the host itself leaves the workers' descendants behind
 //! (the workers die with the host: `PR_SET_PDEATHSIG`).
 
+pub mod child;
+
 use std::collections::HashSet;
 use std::io;
 use std::os::unix::process::{CommandExt, ExitStatusExt};
