@@ -1,13 +1,19 @@
 //! vgpu-bench host: loads renderer and tessellator plugins and runs one standard suite on each.
 //!
+//! The pipeline, one folder per stage:
+//!
 //! ```text
-//! discover (PluginCandidate) -> load (LoadedPlugin) -> scene (LoadedScene)
-//!   -> plan (Job) -> runner --JSON lines--> worker (RenderSamples, in a child process)
-//!   -> measure (Row: statuses + estimates from analyze) -> event -> report (files, terminal)
+//! cli (what the user typed)  ->  suite (one file per suite: its options, plan, driver, results)
+//!   load (discover -> load -> cabi: LoadedPlugin)      scene (usvg -> lower: LoadedScene)
+//!   run  (plan: Job -> runner --JSON lines--> worker, in a child process; process, sandbox,
+//!         monitor, noise, reference, event)
+//!   measure (Row: statuses + estimates)  ->  analyze (pure statistics, fits, image metrics)
+//!   report (run folder, CSVs, terminal, html, plot, compare: reads rows and events only)
 //! ```
 //!
-//! Each stage takes the previous stage's type and never calls back up the chain. Analysis is
-//! pure; reporting reads rows and events only; the worker knows nothing of reporting.
+//! A stage uses the stages before it and never one after it: `tests/e2e/layout.rs` fails on an
+//! import loop, on I/O in `analyze`, on `report` reaching the runner or worker, and on the
+//! worker reaching `report`. `trace`, `machine` and `imagefile` are leaves every stage may use.
 
 pub mod trace;
 pub mod machine;

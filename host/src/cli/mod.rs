@@ -1,5 +1,5 @@
-//! The command line: every flag with its docs, and the glue that turns parsed flags into the
-//! pipeline's objects.
+//! The command line: the top-level flags, the subcommands and the dispatch to each suite (whose
+//! options live with the suite) or to a small command in [`commands`]. No suite logic here.
 
 use std::path::PathBuf;
 

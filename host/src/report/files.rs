@@ -5,9 +5,10 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 
 use crate::measure::Row;
-use crate::report::csvfiles::{write_summary_csv, write_sweep, write_tessellation_csvs};
+use crate::report::csvfiles::{write_summary_csv, write_tessellation_csvs};
+use crate::report::sweep::write_sweep;
 use crate::run::event::{Event, Reporter};
-use crate::scene::Profile;
+use crate::scene::profile::Profile;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -30,7 +31,7 @@ impl FileReporter {
     }
 
     /// Opens the files of a run being resumed: `measurements.jsonl` (already cut back to its
-    /// complete rows, see [`read_rows`]) is appended to, `frames.csv` is rebuilt from `done`.
+    /// complete rows, see [`read_rows`](crate::report::read_rows)) is appended to, `frames.csv` is rebuilt from `done`.
     pub fn resume(run_dir: &Path, done: &[Row]) -> std::io::Result<FileReporter> {
         let jsonl = BufWriter::new(
             File::options()

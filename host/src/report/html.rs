@@ -144,7 +144,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
     }
     h += "</p>\n";
     let identical =
-        crate::report::csvfiles::identical_settings(&crate::report::csvfiles::sweep_points(rows));
+        crate::report::sweep::identical_settings(&crate::report::sweep::sweep_points(rows));
     if !identical.is_empty() {
         h += "<p>";
         for line in identical {

@@ -1,5 +1,6 @@
-//! Reporting: the results folder (`run.json`, `measurements.jsonl`, `frames.csv`,
-//! `summary.csv`) and the terminal (progress while running, a summary table at the end).
+//! Reporting: the run folder (`run.json`'s schema, reading `measurements.jsonl` back, a new
+//! folder's name); the file reporter, the CSVs, the sweep, the terminal, `report.html`, plots
+//! and `host compare` are its submodules.
 //!
 //! Reporters read events and rows; they never reach back into the runner or the worker.
 
@@ -13,6 +14,7 @@ use crate::machine::MachineInfo;
 
 pub mod files;
 pub mod csvfiles;
+pub mod sweep;
 pub mod terminal;
 
 pub mod html;

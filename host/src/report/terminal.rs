@@ -4,9 +4,8 @@ use std::io::IsTerminal;
 
 use crate::analyze::fit::{scaling_fits, THESIS_FITS};
 use crate::measure::Row;
-use crate::report::csvfiles::{
-    counter, identical_settings, ms, scaling_points, sweep_points, SweepPoint,
-};
+use crate::report::csvfiles::{counter, ms, scaling_points};
+use crate::report::sweep::{identical_settings, sweep_points, SweepPoint};
 use crate::run::event::{Event, Reporter};
 use std::collections::BTreeMap;
 

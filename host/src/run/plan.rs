@@ -257,7 +257,7 @@ pub fn plan_render(
         for (si, entry) in scenes.iter().enumerate() {
             let (width, height) = match (&entry.loaded, entry.size) {
                 (_, Some(size)) => size,
-                (Ok(s), None) => scene::output_size(&s.scene, options.size),
+                (Ok(s), None) => scene::profile::output_size(&s.scene, options.size),
                 (Err(_), None) => (0, 0),
             };
             let settled = match &entry.loaded {

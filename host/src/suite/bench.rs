@@ -248,7 +248,7 @@ pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
                 .loaded
                 .as_ref()
                 .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
-            let (w, h) = scene::output_size(&loaded.scene, 512);
+            let (w, h) = scene::profile::output_size(&loaded.scene, 512);
             let svg = std::fs::read(&scene_path)?;
             let base = scene_path.parent().map(PathBuf::from).unwrap_or_default();
             let mut ratios = Vec::new();
@@ -298,7 +298,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         .loaded
         .as_ref()
         .map_err(|e| anyhow::anyhow!("{}: {e}", scene_path.display()))?;
-    let (w, h) = scene::output_size(&loaded.scene, args.size);
+    let (w, h) = scene::profile::output_size(&loaded.scene, args.size);
     let svg = std::fs::read(&scene_path)?;
     let base = scene_path.parent().map(PathBuf::from).unwrap_or_default();
     let samples = SampleCounts {

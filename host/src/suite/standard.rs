@@ -459,7 +459,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                 .loaded
                 .as_ref()
                 .ok()
-                .map(|l| crate::scene::profile(&l.scene)),
+                .map(|l| crate::scene::profile::profile(&l.scene)),
             features: s
                 .loaded
                 .as_ref()

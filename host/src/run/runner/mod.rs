@@ -1,15 +1,20 @@
 //! The runner: hands jobs to one worker process per plugin, enforces the per-job time limit,
 //! turns deaths into statuses, restarts workers, and reports every row as it is final.
 
-use crate::run::process::child::{death_note, resident_bytes, status_from_exit, worker_command};
+mod audit;
+mod handle;
+
+use audit::scaling_series;
+use handle::{Line, Worker};
+
+use crate::run::process::child::{death_note, resident_bytes};
 use std::collections::HashMap;
 use std::fs::File;
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
-use std::process::ChildStdin;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
+use std::sync::mpsc::RecvTimeoutError;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -19,7 +24,7 @@ use crate::load::LoadedPlugin;
 use crate::measure::{Row, Status};
 use crate::run::event::{Event, Reporter};
 use crate::run::plan::{Job, JobKind, SceneEntry};
-use crate::run::process::{ForkWatch, Group, State};
+use crate::run::process::{ForkWatch, State};
 use crate::run::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
 
 /// Options of a run's execution.
@@ -60,41 +65,8 @@ pub struct RunOptions {
     pub sandbox: crate::run::sandbox::Setting,
 }
 
-/// A scaling job's series (plugin, primitive, knobs) and its primitive count.
-fn scaling_series(label: &crate::measure::JobLabel) -> Option<(String, usize)> {
-    if label.suite != "scaling" {
-        return None;
-    }
-    let n = label.primitives?;
-    let key = format!(
-        "{}|{}|{:?}",
-        label.plugin,
-        label.primitive.as_deref().unwrap_or(""),
-        label.knobs
-    );
-    Some((key, n))
-}
-
 /// How often a running job's worker is checked (memory, interrupt).
 const POLL: Duration = Duration::from_millis(10);
-
-/// A line from a worker, or the end of its output.
-#[expect(
-    clippy::large_enum_variant,
-    reason = "one per line of a worker's output, moved once through a channel"
-)]
-enum Line {
-    Reply(Reply),
-    Garbled(String),
-    Closed,
-}
-
-/// A live worker process.
-struct Worker {
-    group: Group,
-    stdin: BufWriter<ChildStdin>,
-    replies: Receiver<Line>,
-}
 
 /// A 64-bit FNV-1a hash of a frame's pixels, in hex: frames of two settings are the same
 /// picture when their hashes are.
@@ -105,62 +77,6 @@ pub fn frame_hash(data: &[u8]) -> String {
         h = h.wrapping_mul(0x0100_0000_01b3);
     }
     format!("{h:016x}")
-}
-
-impl Worker {
-    fn spawn(
-        plugin: &Path,
-        stderr_log: &Path,
-        policy: Option<&crate::run::sandbox::Policy>,
-        temp: Option<&Path>,
-    ) -> std::io::Result<Worker> {
-        let mut cmd = worker_command(stderr_log, policy, temp)?;
-        cmd.arg("--plugin-file").arg(plugin);
-        let spawned = Group::spawn(&mut cmd)?;
-        let stdout = spawned.stdout.expect("piped stdout");
-        let stdin = BufWriter::new(spawned.stdin.expect("piped stdin"));
-        let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
-            for line in BufReader::new(stdout).lines() {
-                let Ok(line) = line else { break };
-                let msg = match serde_json::from_str::<Reply>(&line) {
-                    Ok(r) => Line::Reply(r),
-                    Err(_) => Line::Garbled(line),
-                };
-                if tx.send(msg).is_err() {
-                    return;
-                }
-            }
-            let _ = tx.send(Line::Closed);
-        });
-        Ok(Worker {
-            group: spawned.group,
-            stdin,
-            replies: rx,
-        })
-    }
-
-    fn send(&mut self, request: &Request) -> std::io::Result<()> {
-        serde_json::to_writer(&mut self.stdin, request)?;
-        self.stdin.write_all(b"\n")?;
-        self.stdin.flush()
-    }
-
-    /// Kills the worker's whole group and reaps it.
-    fn kill(mut self) {
-        self.group.kill();
-    }
-
-    /// The status of a worker whose channel closed or that exited, giving it a moment to exit;
-    /// everything it started is killed.
-    fn reap(mut self) -> Status {
-        let status = self.group.wait_exit(Duration::from_secs(5));
-        self.group.kill();
-        match status {
-            Some(status) => status_from_exit(status),
-            None => Status::Error("worker closed its channel but did not exit".into()),
-        }
-    }
 }
 
 /// Why a job produced no samples, seen from the runner.
@@ -559,123 +475,6 @@ impl<'a> Runner<'a> {
             _ => status,
         };
         Lost::Died(refined, stage)
-    }
-
-    /// A failure the sandbox caused, named as such (`sandbox denied reading /etc/shadow: ...`)
-    /// with one line for the terminal.
-    fn sandbox_denial(&self, job: &Job, status: Status, reporter: &mut dyn Reporter) -> Status {
-        let Some(policy) = self.options.sandbox.policy() else {
-            return status;
-        };
-        let message = match &status {
-            Status::Error(m) | Status::Panicked(m) | Status::UnsupportedBy(m) => m,
-            _ => return status,
-        };
-        let Some(denial) = crate::run::sandbox::explain(message, policy) else {
-            return status;
-        };
-        reporter.event(&Event::Warned {
-            message: &format!("sandbox: {} was {denial}", job.label.plugin),
-        });
-        let explained = format!("sandbox {denial}: {message}");
-        match status {
-            Status::Panicked(_) => Status::Panicked(explained),
-            _ => Status::Error(explained),
-        }
-    }
-
-    /// After a job that reached a worker: processes the plugin left running are killed; a
-    /// worker that keeps a core busy (a thread left spinning) is restarted and the row says
-    /// so; the row records the sandbox the worker ran in.
-    fn audit(&mut self, job: &Job, row: &mut Row, reporter: &mut dyn Reporter) {
-        let finished = std::mem::take(&mut self.finished);
-        let sandbox = match &self.options.sandbox {
-            crate::run::sandbox::Setting::On(_) => self.sandboxes.get(&job.plugin).cloned(),
-            other => Some(other.short().to_string()),
-        };
-        if let Some(s) = sandbox {
-            row.device.insert("sandbox".into(), s);
-        }
-        let Some(w) = self.workers.get(&job.plugin) else {
-            return;
-        };
-        // Counting strays scans /proc: only when the worker has children or the host adopted
-        // an orphan (two small reads).
-        let strays = if w.group.may_have_strays() {
-            w.group.kill_strays()
-        } else {
-            0
-        };
-        if strays > 0 {
-            row.device.insert(
-                "left_processes".into(),
-                format!("{strays} (killed after the job)"),
-            );
-            reporter.event(&Event::Warned {
-                message: &format!(
-                    "{} left {strays} process{} running after {}; killed",
-                    job.label.plugin,
-                    if strays == 1 { "" } else { "es" },
-                    job.label.scene
-                ),
-            });
-        }
-        if !finished {
-            return;
-        }
-        // A busy thread skews timings: only jobs that time something are watched for one.
-        if row.wet.is_none() && row.tessellate.is_none() {
-            return;
-        }
-        if let Some(share) = crate::run::process::busy_after_job(&w.group) {
-            let w = self.workers.remove(&job.plugin).expect("worker present");
-            w.kill();
-            let status = Status::LeftRunning(format!(
-                "a thread kept {:.0}% of a core busy after the job returned (worker restarted)",
-                share * 100.0
-            ));
-            reporter.event(&Event::WorkerLost {
-                plugin: &job.label.plugin,
-                reason: format!("{status} (job {}, {})", job.label.job, job.label.scene),
-            });
-            row.status = status.to_string();
-            row.status_kind = status.kind().into();
-        }
-    }
-
-    /// The last frame of a finished render job against the reference.
-    fn accuracy(&mut self, job: &Job, row: &mut Row) -> Option<crate::analyze::image::ImageDiff> {
-        let out = crate::imagefile::read(&self.options.run_dir.join(row.image.as_ref()?)).ok()?;
-        row.frame_hash = Some(frame_hash(&out.data));
-        let entry = &self.scenes[job.scene];
-        let reference = self
-            .references
-            .get(&entry.path, &entry.name, out.width, out.height)?;
-        crate::analyze::image::compare(&reference, &out, 1).ok()
-    }
-
-    fn image_path(&self, job: &Job) -> PathBuf {
-        let scene = job.label.scene.replace(['/', '\\'], "__");
-        let stem = scene.trim_end_matches(".svgz").trim_end_matches(".svg");
-        self.options
-            .run_dir
-            .join("images")
-            .join(&job.label.plugin)
-            .join(format!("{stem}.png"))
-    }
-
-    /// Records where a scaling series passes `--scaling-call-ms`.
-    fn note_scaling_cap(&self, row: &Row, capped: &mut HashMap<String, (usize, f64)>) {
-        let cap = self.options.scaling_call_ms;
-        let Some((key, n)) = scaling_series(&row.label) else {
-            return;
-        };
-        let Some(ms) = row.tessellate.as_ref().map(|t| t.median / 1e6) else {
-            return;
-        };
-        if cap > 0.0 && ms > cap && capped.get(&key).is_none_or(|(at, _)| *at > n) {
-            capped.insert(key, (n, ms));
-        }
     }
 
     /// Runs every job not already in `done` (rows recorded by an interrupted run being

@@ -1,0 +1,351 @@
+//! The sweep's accuracy-cost points: one per setting and scene, the Pareto front, settings
+//! that render identical frames, and `accuracy_cost.csv` with its plot.
+
+use crate::measure::Row;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One aggregated sweep setting: means over the scenes it rendered.
+#[derive(Clone, Debug)]
+pub struct SweepPoint {
+    /// Renderer.
+    pub plugin: String,
+    /// `knob=value`.
+    pub setting: String,
+    /// Scenes rendered.
+    pub scenes: usize,
+    /// Mean wet-frame median (ms).
+    pub wet_ms: f64,
+    /// Mean dry median (ms).
+    pub dry_ms: f64,
+    /// Mean of the mean absolute errors (% of full scale).
+    pub error_pct: f64,
+    /// Mean share of pixels differing by more than 1 (%).
+    pub differing_pct: f64,
+    /// On the renderer's Pareto front.
+    pub pareto: bool,
+    /// Scenes that did not render (unsupported settings and failures).
+    pub failed: usize,
+    /// Another setting of the same knob whose frames are identical to this one's on every
+    /// scene both rendered (`msaa=2` renders as `msaa=4` on this adapter): one point.
+    pub same_as: Option<String>,
+}
+
+/// Aggregates the sweep rows per (renderer, setting) and marks each renderer's Pareto front.
+pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
+    let mut groups: BTreeMap<(String, String), Vec<&Row>> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        if let Some(s) = &r.label.setting {
+            groups
+                .entry((r.label.plugin.clone(), s.clone()))
+                .or_default()
+                .push(r);
+        }
+    }
+    // Scenes a renderer cannot run at any setting (it lacks a feature they use) say nothing
+    // about its settings: they are left out of the comparison.
+    let mut runnable: BTreeMap<(String, String), bool> = BTreeMap::new();
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        *runnable
+            .entry((r.label.plugin.clone(), r.label.scene.clone()))
+            .or_default() |= r.is_ok();
+    }
+    let mut out: Vec<SweepPoint> = groups
+        .into_iter()
+        .map(|((plugin, setting), rs)| {
+            let rs: Vec<&Row> = rs
+                .into_iter()
+                .filter(|r| {
+                    runnable
+                        .get(&(r.label.plugin.clone(), r.label.scene.clone()))
+                        .copied()
+                        .unwrap_or(false)
+                })
+                .collect();
+            let ok: Vec<&&Row> = rs
+                .iter()
+                .filter(|r| r.is_ok() && r.accuracy.is_some() && r.wet.is_some())
+                .collect();
+            let failed = rs.len() - ok.len();
+            if ok.is_empty() {
+                return SweepPoint {
+                    plugin,
+                    setting,
+                    scenes: 0,
+                    wet_ms: f64::NAN,
+                    dry_ms: f64::NAN,
+                    error_pct: f64::NAN,
+                    differing_pct: f64::NAN,
+                    pareto: false,
+                    failed,
+                    same_as: None,
+                };
+            }
+            let n = ok.len() as f64;
+            let mean = |f: &dyn Fn(&Row) -> f64| ok.iter().map(|r| f(r)).sum::<f64>() / n;
+            SweepPoint {
+                plugin,
+                setting,
+                scenes: ok.len(),
+                wet_ms: mean(&|r| r.wet.as_ref().map(|e| e.median).unwrap_or(0.0) / 1e6),
+                dry_ms: mean(&|r| r.dry.as_ref().map(|e| e.median).unwrap_or(0.0) / 1e6),
+                error_pct: mean(&|r| {
+                    r.accuracy
+                        .as_ref()
+                        .map(|a| a.mae_fraction() * 100.0)
+                        .unwrap_or(0.0)
+                }),
+                differing_pct: mean(&|r| {
+                    r.accuracy
+                        .as_ref()
+                        .map(|a| a.differing_share * 100.0)
+                        .unwrap_or(0.0)
+                }),
+                pareto: false,
+                failed,
+                same_as: None,
+            }
+        })
+        .collect();
+    // Settings of one knob that render byte-identical frames on every scene: one point.
+    let frames = |plugin: &str, setting: &str| -> BTreeMap<String, String> {
+        rows.iter()
+            .filter(|r| {
+                r.label.suite == "sweep"
+                    && r.label.plugin == plugin
+                    && r.label.setting.as_deref() == Some(setting)
+                    && r.is_ok()
+            })
+            .filter_map(|r| Some((r.label.scene.clone(), r.frame_hash.clone()?)))
+            .collect()
+    };
+    for i in 0..out.len() {
+        let knob = |s: &str| s.split_once('=').map(|p| p.0.to_string());
+        for j in 0..i {
+            if out[j].plugin != out[i].plugin
+                || knob(&out[j].setting) != knob(&out[i].setting)
+                || out[j].same_as.is_some()
+            {
+                continue;
+            }
+            let (a, b) = (
+                frames(&out[i].plugin, &out[i].setting),
+                frames(&out[j].plugin, &out[j].setting),
+            );
+            if !a.is_empty() && a == b {
+                out[i].same_as = Some(out[j].setting.clone());
+                break;
+            }
+        }
+    }
+    let plugins: Vec<String> = out.iter().map(|p| p.plugin.clone()).collect();
+    for plugin in plugins {
+        // Settings that skipped scenes are not comparable, so they stay off the front; a
+        // setting that renders as another is that other's point.
+        let idx: Vec<usize> = (0..out.len())
+            .filter(|&i| {
+                out[i].plugin == plugin
+                    && out[i].scenes > 0
+                    && out[i].failed == 0
+                    && out[i].same_as.is_none()
+            })
+            .collect();
+        let pts: Vec<(f64, f64)> = idx
+            .iter()
+            .map(|&i| (out[i].wet_ms, out[i].error_pct))
+            .collect();
+        for (k, on) in crate::analyze::pareto::pareto_front(&pts)
+            .into_iter()
+            .enumerate()
+        {
+            out[idx[k]].pareto = on;
+        }
+    }
+    out
+}
+
+/// One line per sweep setting that renders exactly as another of the same knob.
+pub fn identical_settings(points: &[SweepPoint]) -> Vec<String> {
+    points
+        .iter()
+        .filter_map(|p| {
+            p.same_as.as_ref().map(|other| {
+                format!(
+                    "sweep: {} {} renders as {other} on this adapter (identical frames on {} scenes): one point",
+                    p.plugin, p.setting, p.scenes
+                )
+            })
+        })
+        .collect()
+}
+
+/// Writes `accuracy_cost.csv` (one line per sweep job, then one per aggregated setting) and
+/// `plots/accuracy_cost.svg`.
+pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
+    let points = sweep_points(rows);
+    if points.is_empty() {
+        return Ok(());
+    }
+    let mut w = csv::Writer::from_path(run_dir.join("accuracy_cost.csv"))?;
+    w.write_record([
+        "plugin",
+        "setting",
+        "scene",
+        "status",
+        "wet_median_ms",
+        "dry_median_ms",
+        "error_mae_pct",
+        "differing_pct",
+        "pareto",
+    ])?;
+    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+        w.write_record([
+            r.label.plugin.clone(),
+            r.label.setting.clone().unwrap_or_default(),
+            r.label.scene.clone(),
+            r.status.clone(),
+            r.wet
+                .as_ref()
+                .map(|e| format!("{:.4}", e.median / 1e6))
+                .unwrap_or_default(),
+            r.dry
+                .as_ref()
+                .map(|e| format!("{:.4}", e.median / 1e6))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.5}", a.mae_fraction() * 100.0))
+                .unwrap_or_default(),
+            r.accuracy
+                .as_ref()
+                .map(|a| format!("{:.4}", a.differing_share * 100.0))
+                .unwrap_or_default(),
+            String::new(),
+        ])?;
+    }
+    for p in &points {
+        w.write_record([
+            p.plugin.clone(),
+            p.setting.clone(),
+            "all".into(),
+            format!("{} scenes, {} not run", p.scenes, p.failed),
+            format!("{:.4}", p.wet_ms),
+            format!("{:.4}", p.dry_ms),
+            format!("{:.5}", p.error_pct),
+            format!("{:.4}", p.differing_pct),
+            p.pareto.to_string(),
+        ])?;
+    }
+    w.flush()?;
+    let mut series: BTreeMap<String, Vec<(f64, f64, bool, String)>> = BTreeMap::new();
+    for p in points.iter().filter(|p| p.scenes > 0 && p.failed == 0) {
+        series.entry(p.plugin.clone()).or_default().push((
+            p.wet_ms,
+            p.error_pct,
+            p.pareto,
+            p.setting.clone(),
+        ));
+    }
+    for pts in series.values_mut() {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    let series: Vec<_> = series.into_iter().collect();
+    std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::report::plot::accuracy_cost_chart(&run_dir.join("plots/accuracy_cost.svg"), &series)
+        .map_err(std::io::Error::other)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyze::{estimate, image::ImageDiff};
+    use crate::measure::{JobLabel, Status};
+    use crate::report::read_rows;
+    use crate::run::protocol::JobId;
+
+    fn row(setting: &str, scene: &str, ok: bool, wet_ms: f64, mae: f64) -> Row {
+        let label = JobLabel {
+            job: JobId(0),
+            plugin: "gpu".into(),
+            plugin_version: "1".into(),
+            plugin_path: Default::default(),
+            scene: scene.into(),
+            scene_path: Default::default(),
+            knobs: Default::default(),
+            width: 8,
+            height: 8,
+            suite: "sweep".into(),
+            primitive: None,
+            primitives: None,
+            setting: Some(setting.into()),
+        };
+        let status = if ok {
+            Status::Ok
+        } else {
+            Status::Unsupported(vec!["mask".into()])
+        };
+        let mut r = Row::failed(label, &status, None);
+        if ok {
+            r.wet = estimate(&[wet_ms * 1e6]);
+            r.accuracy = Some(ImageDiff {
+                pixels: 64,
+                mae,
+                psnr: 40.0,
+                max_channel: 3,
+                differing: 1,
+                differing_share: 1.0 / 64.0,
+                threshold: 1,
+                large: 0,
+            });
+        }
+        r
+    }
+
+    #[test]
+    fn regression_a_perfect_image_row_reads_back_and_the_file_is_kept() {
+        // A frame identical to its reference has an infinite PSNR, written as JSON `null`; it
+        // used to fail to parse, and `read_rows` then cut that row and every later one off
+        // the file.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("measurements.jsonl");
+        let mut perfect = row("a", "perfect.svg", true, 1.0, 0.0);
+        perfect.accuracy.as_mut().unwrap().psnr = f64::INFINITY;
+        let later = row("a", "later.svg", true, 2.0, 1.0);
+        let text = format!(
+            "{}\n{}\n",
+            serde_json::to_string(&perfect).unwrap(),
+            serde_json::to_string(&later).unwrap()
+        );
+        std::fs::write(&path, format!("{text}{{\"torn")).unwrap();
+        let rows = read_rows(&path).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert!(rows[0].accuracy.as_ref().unwrap().psnr.is_infinite());
+        // Only the torn tail is cut.
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), text);
+        // A complete line that is not a row is an error, and nothing is cut.
+        let bad = format!("{text}not a row\n");
+        std::fs::write(&path, &bad).unwrap();
+        let e = read_rows(&path).unwrap_err();
+        assert!(e.to_string().contains("line 3"), "{e}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), bad);
+    }
+
+    #[test]
+    fn regression_sweep_front_ignores_scenes_no_setting_can_run() {
+        // `masked.svg` needs a feature the renderer lacks at every setting; it used to keep
+        // every setting off the Pareto front.
+        let rows = vec![
+            row("msaa=1", "a.svg", true, 1.0, 2.0),
+            row("msaa=1", "masked.svg", false, 0.0, 0.0),
+            row("msaa=4", "a.svg", true, 2.0, 1.0),
+            row("msaa=4", "masked.svg", false, 0.0, 0.0),
+            row("msaa=8", "a.svg", false, 0.0, 0.0),
+            row("msaa=8", "masked.svg", false, 0.0, 0.0),
+        ];
+        let pts = sweep_points(&rows);
+        let get = |s: &str| pts.iter().find(|p| p.setting == s).unwrap();
+        assert!(get("msaa=1").pareto && get("msaa=4").pareto);
+        assert_eq!(get("msaa=1").failed, 0);
+        assert_eq!((get("msaa=8").failed, get("msaa=8").pareto), (1, false));
+    }
+}
