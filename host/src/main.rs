@@ -1,15 +1,17 @@
-//! The `host` binary: parses the command line and hands it to the library.
-//!
-//! Exit codes: 0 success (a run that finished, whatever its rows say), 1 an error that stopped
-//! the command, 2 a usage error.
+//! The `host` binary: parses the command line and hands it to the library; the exit code
+//! comes from how the command ended (see the README's "Exit codes").
 
 use clap::Parser;
 
 fn main() {
     let cli = vgpu_host::cli::Cli::parse();
-    if let Err(e) = vgpu_host::cli::execute(cli) {
-        let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-        eprintln!("host: {}", chain.join(": "));
-        std::process::exit(1);
-    }
+    let code = match vgpu_host::cli::execute(cli) {
+        Ok(outcome) => outcome.code(),
+        Err(e) => {
+            let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+            eprintln!("host: {}", chain.join(": "));
+            1
+        }
+    };
+    std::process::exit(code);
 }

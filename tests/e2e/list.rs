@@ -142,3 +142,15 @@ fn the_authors_guide_lists_every_feature_as_the_code_names_it() {
         "plugin-api/README.md's feature table is stale: rerun with VGPU_UPDATE_SNAPSHOTS=1"
     );
 }
+
+#[test]
+fn exit_codes_say_how_a_command_ended() {
+    // Usage errors are clap's: 2, with the flag named.
+    let r = host(&["run", "--no-such-flag"], None);
+    assert_eq!(r.code(), Some(2), "{}", r.stderr());
+    assert!(r.stderr().contains("--no-such-flag"), "{}", r.stderr());
+    // An error that stops a command: 1, one line after `host:`.
+    let r = host(&["scenes", "--assets", "/no/such/folder"], None);
+    assert_eq!(r.code(), Some(1), "{}", r.stderr());
+    assert!(r.stderr().starts_with("host: "), "{}", r.stderr());
+}

@@ -19,7 +19,7 @@ pub(crate) fn parse_fraction(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-pub(crate) fn compare_runs(args: &CompareArgs) -> Result<()> {
+pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> {
     let (old_rows, old_info) = crate::report::compare::read_run(&args.old)?;
     let (new_rows, new_info) = crate::report::compare::read_run(&args.new)?;
     for c in crate::report::compare::caveats(&old_info, &new_info) {
@@ -37,10 +37,11 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<()> {
         crate::report::compare::write_csv(path, &c)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    if c.regressed() {
-        std::process::exit(3);
-    }
-    Ok(())
+    Ok(if c.regressed() {
+        crate::suite::Outcome::Regressed
+    } else {
+        crate::suite::Outcome::Done
+    })
 }
 
 pub(crate) fn generate_files(args: &GenerateArgs) -> Result<()> {

@@ -17,6 +17,7 @@ use crate::suite::effects::EffectsArgs;
 use crate::suite::options::*;
 use crate::suite::stability::StabilityArgs;
 use crate::suite::standard::RunArgs;
+use crate::suite::Outcome;
 use commands::*;
 
 /// Benchmarks 2D vector renderers and tessellators loaded as plugins.
@@ -178,7 +179,7 @@ fn parse_policy(s: &str) -> Result<crate::run::sandbox::Policy, String> {
 }
 
 /// Runs the parsed command line.
-pub fn execute(cli: Cli) -> Result<()> {
+pub fn execute(cli: Cli) -> Result<Outcome> {
     if cli.plugins.no_sandbox {
         crate::run::sandbox::disable();
     }
@@ -186,20 +187,23 @@ pub fn execute(cli: Cli) -> Result<()> {
     if !matches!(cli.command, Commands::Worker(_)) {
         crate::run::process::adopt_orphans();
     }
+    let done = |r: Result<()>| r.map(|()| Outcome::Done);
     match cli.command {
-        Commands::List(args) => list(&cli.plugins, &args),
+        Commands::List(args) => done(list(&cli.plugins, &args)),
         Commands::Run(args) => crate::suite::standard::run(&cli.plugins, &args),
         Commands::Sweep(mut args) => {
             args.suites = vec!["sweep".into()];
             crate::suite::standard::run(&cli.plugins, &args)
         }
-        Commands::Scenes(args) => scenes(&args),
-        Commands::BenchOverhead(args) => crate::suite::bench::overhead(&cli.plugins, &args),
-        Commands::BenchTessellation(args) => crate::suite::bench::tessellation(&cli.plugins, &args),
-        Commands::Generate(args) => generate_files(&args),
-        Commands::Conformance(args) => crate::suite::conformance::run(&cli.plugins, &args),
-        Commands::Effects(args) => crate::suite::effects::run(&cli.plugins, &args),
-        Commands::Stability(args) => crate::suite::stability::run(&cli.plugins, &args),
+        Commands::Scenes(args) => done(scenes(&args)),
+        Commands::BenchOverhead(args) => done(crate::suite::bench::overhead(&cli.plugins, &args)),
+        Commands::BenchTessellation(args) => {
+            done(crate::suite::bench::tessellation(&cli.plugins, &args))
+        }
+        Commands::Generate(args) => done(generate_files(&args)),
+        Commands::Conformance(args) => done(crate::suite::conformance::run(&cli.plugins, &args)),
+        Commands::Effects(args) => done(crate::suite::effects::run(&cli.plugins, &args)),
+        Commands::Stability(args) => done(crate::suite::stability::run(&cli.plugins, &args)),
         Commands::Compare(args) => compare_runs(&args),
         Commands::Report(args) => {
             let info = RunInfo::read(&args.run_dir)?;
@@ -207,21 +211,26 @@ pub fn execute(cli: Cli) -> Result<()> {
             let path = crate::report::html::write_report(&args.run_dir, &info, &rows)
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
             println!("report: {}", path.display());
-            Ok(())
+            Ok(Outcome::Done)
         }
         Commands::CheckPlugin(args) => {
             if crate::suite::check::check_plugin(&args.path, args.timeout)? {
-                Ok(())
+                Ok(Outcome::Done)
             } else {
                 bail!("{} does not pass its checks", args.path.display())
             }
         }
-        Commands::Worker(args) if args.probe => {
-            crate::run::worker::probe(&args.plugin_file, args.sandbox.as_ref())
-        }
-        Commands::Worker(args) if args.monitor => {
-            crate::run::worker::monitor(&args.plugin_file, args.sandbox.as_ref())
-        }
-        Commands::Worker(args) => crate::run::worker::run(&args.plugin_file, args.sandbox.as_ref()),
+        Commands::Worker(args) if args.probe => done(crate::run::worker::probe(
+            &args.plugin_file,
+            args.sandbox.as_ref(),
+        )),
+        Commands::Worker(args) if args.monitor => done(crate::run::worker::monitor(
+            &args.plugin_file,
+            args.sandbox.as_ref(),
+        )),
+        Commands::Worker(args) => done(crate::run::worker::run(
+            &args.plugin_file,
+            args.sandbox.as_ref(),
+        )),
     }
 }

@@ -114,24 +114,99 @@ impl std::fmt::Display for Status {
     }
 }
 
+/// A status without its detail, as `status_kind` in files (`ok`, `timed out`, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum StatusKind {
+    /// Measured.
+    #[serde(rename = "ok")]
+    Ok,
+    /// The plugin returned an error.
+    #[serde(rename = "error")]
+    Error,
+    /// The plugin panicked.
+    #[serde(rename = "panicked")]
+    Panicked,
+    /// The worker died of a signal.
+    #[serde(rename = "crashed")]
+    Crashed,
+    /// The worker aborted.
+    #[serde(rename = "aborted")]
+    Aborted,
+    /// The worker exited by itself.
+    #[serde(rename = "exited")]
+    Exited,
+    /// The job ran past its time limit.
+    #[serde(rename = "timed out")]
+    TimedOut,
+    /// The worker ran out of memory.
+    #[serde(rename = "out of memory")]
+    OutOfMemory,
+    /// The worker was stopped by a signal.
+    #[serde(rename = "stopped")]
+    Stopped,
+    /// The worker's group grew past the process limit.
+    #[serde(rename = "too many processes")]
+    TooManyProcesses,
+    /// The plugin left work running after the job.
+    #[serde(rename = "left running")]
+    LeftRunning,
+    /// The output broke the contract.
+    #[serde(rename = "invalid output")]
+    InvalidOutput,
+    /// The renderer cannot draw the scene or setting.
+    #[serde(rename = "unsupported")]
+    Unsupported,
+    /// Not run.
+    #[serde(rename = "skipped")]
+    Skipped,
+}
+
+impl StatusKind {
+    /// The name, as written in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StatusKind::Ok => "ok",
+            StatusKind::Error => "error",
+            StatusKind::Panicked => "panicked",
+            StatusKind::Crashed => "crashed",
+            StatusKind::Aborted => "aborted",
+            StatusKind::Exited => "exited",
+            StatusKind::TimedOut => "timed out",
+            StatusKind::OutOfMemory => "out of memory",
+            StatusKind::Stopped => "stopped",
+            StatusKind::TooManyProcesses => "too many processes",
+            StatusKind::LeftRunning => "left running",
+            StatusKind::InvalidOutput => "invalid output",
+            StatusKind::Unsupported => "unsupported",
+            StatusKind::Skipped => "skipped",
+        }
+    }
+}
+
+impl std::fmt::Display for StatusKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 impl Status {
     /// The status without its detail (`ok`, `error`, `crashed`, ...), for counting.
-    pub fn kind(&self) -> &'static str {
+    pub fn kind(&self) -> StatusKind {
         match self {
-            Status::Ok => "ok",
-            Status::Error(_) => "error",
-            Status::Panicked(_) => "panicked",
-            Status::Crashed(_) => "crashed",
-            Status::Aborted => "aborted",
-            Status::Exited(_) => "exited",
-            Status::TimedOut(_) => "timed out",
-            Status::OutOfMemory => "out of memory",
-            Status::Stopped(_) => "stopped",
-            Status::TooManyProcesses(_) => "too many processes",
-            Status::LeftRunning(_) => "left running",
-            Status::InvalidOutput(_) => "invalid output",
-            Status::Unsupported(_) | Status::UnsupportedBy(_) => "unsupported",
-            Status::Skipped(_) => "skipped",
+            Status::Ok => StatusKind::Ok,
+            Status::Error(_) => StatusKind::Error,
+            Status::Panicked(_) => StatusKind::Panicked,
+            Status::Crashed(_) => StatusKind::Crashed,
+            Status::Aborted => StatusKind::Aborted,
+            Status::Exited(_) => StatusKind::Exited,
+            Status::TimedOut(_) => StatusKind::TimedOut,
+            Status::OutOfMemory => StatusKind::OutOfMemory,
+            Status::Stopped(_) => StatusKind::Stopped,
+            Status::TooManyProcesses(_) => StatusKind::TooManyProcesses,
+            Status::LeftRunning(_) => StatusKind::LeftRunning,
+            Status::InvalidOutput(_) => StatusKind::InvalidOutput,
+            Status::Unsupported(_) | Status::UnsupportedBy(_) => StatusKind::Unsupported,
+            Status::Skipped(_) => StatusKind::Skipped,
         }
     }
 
@@ -167,9 +242,9 @@ pub struct JobLabel {
     pub width: u32,
     /// Output height (render jobs).
     pub height: u32,
-    /// `render`, `tessellate`, `scaling` or `tolerance`.
-    #[serde(default = "render_suite")]
-    pub suite: String,
+    /// The suite the job belongs to.
+    #[serde(default)]
+    pub suite: Suite,
     /// Generated scenes: the primitive kind.
     #[serde(default)]
     pub primitive: Option<String>,
@@ -181,8 +256,48 @@ pub struct JobLabel {
     pub setting: Option<String>,
 }
 
-fn render_suite() -> String {
-    "render".into()
+/// Which suite a row belongs to; written as its lowercase name.
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Suite {
+    /// The renderers' standard suite.
+    #[default]
+    Render,
+    /// A knob setting of a renderer (`host sweep`, and `host run`'s sweep).
+    Sweep,
+    /// Tessellation of the scenes.
+    Tessellate,
+    /// Tessellation time against primitive count.
+    Scaling,
+    /// Tessellation against tolerance.
+    Tolerance,
+    /// `host effects`' paired scenes.
+    Effects,
+    /// `host stability`'s hard cases.
+    Stability,
+}
+
+impl Suite {
+    /// The name, as written in files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Suite::Render => "render",
+            Suite::Sweep => "sweep",
+            Suite::Tessellate => "tessellate",
+            Suite::Scaling => "scaling",
+            Suite::Tolerance => "tolerance",
+            Suite::Effects => "effects",
+            Suite::Stability => "stability",
+        }
+    }
+}
+
+impl std::fmt::Display for Suite {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
 }
 
 /// One measured (or failed) job: a line of `measurements.jsonl`.
@@ -194,7 +309,7 @@ pub struct Row {
     /// How it ended, as text (`ok`, `crashed: SIGSEGV`, ...).
     pub status: String,
     /// The status without detail.
-    pub status_kind: String,
+    pub status_kind: StatusKind,
     /// The stage it was in when it failed.
     pub stage: Option<Stage>,
     /// Host-side SVG parse time (ns).
@@ -369,7 +484,7 @@ impl Row {
         Row {
             label,
             status: status.to_string(),
-            status_kind: status.kind().to_string(),
+            status_kind: status.kind(),
             stage,
             parse_ns: None,
             lower_ns: None,
@@ -492,7 +607,7 @@ impl Row {
 
     /// Whether the job measured successfully.
     pub fn is_ok(&self) -> bool {
-        self.status_kind == "ok"
+        self.status_kind == StatusKind::Ok
     }
 
     /// Milliseconds of the main timing: wet frames for render jobs, calls for tessellation.
@@ -524,6 +639,6 @@ mod tests {
             Status::Unsupported(vec!["mask".into(), "filter:feGaussianBlur".into()]).to_string(),
             "unsupported: needs mask, filter:feGaussianBlur"
         );
-        assert_eq!(Status::Aborted.kind(), "aborted");
+        assert_eq!(Status::Aborted.kind().as_str(), "aborted");
     }
 }

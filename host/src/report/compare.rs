@@ -92,7 +92,7 @@ fn key(r: &Row) -> String {
 fn title(r: &Row) -> String {
     let l = &r.label;
     let mut t = format!("{} / {}", l.plugin, l.scene);
-    if l.suite != "render" {
+    if l.suite != crate::measure::Suite::Render {
         t = format!("{t} ({})", l.suite);
     }
     if !l.knobs.is_empty() {

@@ -112,7 +112,7 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
                 .unwrap_or_default(),
             opt(r.readback.as_ref().map(|e| e.median)),
             opt(r.convert.as_ref().map(|e| e.median)),
-            r.label.suite.clone(),
+            r.label.suite.to_string(),
             opt(r.tessellate.as_ref().map(|e| e.median)),
             opt(r.tessellate.as_ref().map(|e| e.median_ci_low)),
             opt(r.tessellate.as_ref().map(|e| e.median_ci_high)),
@@ -170,7 +170,7 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
 /// The scaling points of the rows (ok scaling rows with a count and a time).
 pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
     rows.iter()
-        .filter(|r| r.label.suite == "scaling" && r.is_ok())
+        .filter(|r| r.label.suite == crate::measure::Suite::Scaling && r.is_ok())
         .filter_map(|r| {
             Some(ScalingPoint {
                 plugin: r.label.plugin.clone(),
@@ -193,7 +193,10 @@ pub(crate) fn counter(r: &Row, name: &str) -> String {
 /// Writes `tessellation.csv`, `scaling.csv`, `tolerance.csv` and `fits.csv` for the
 /// tessellation rows (nothing when there are none).
 pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
-    let tess: Vec<&Row> = rows.iter().filter(|r| r.label.suite != "render").collect();
+    let tess: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.label.suite != crate::measure::Suite::Render)
+        .collect();
     if tess.is_empty() {
         return Ok(());
     }
@@ -230,7 +233,10 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         "stroke_triangles",
         "skipped_strokes",
     ])?;
-    for r in tess.iter().filter(|r| r.label.suite == "tessellate") {
+    for r in tess
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Tessellate)
+    {
         let knobs: Vec<String> = r
             .label
             .knobs
@@ -276,7 +282,10 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         "vertices",
         "triangles",
     ])?;
-    for r in tess.iter().filter(|r| r.label.suite == "scaling") {
+    for r in tess
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Scaling)
+    {
         let mut rec = vec![
             r.label.job.0.to_string(),
             r.label.plugin.clone(),
@@ -313,7 +322,10 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         "triangles",
         "error",
     ])?;
-    for r in tess.iter().filter(|r| r.label.suite == "tolerance") {
+    for r in tess
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Tolerance)
+    {
         let mut rec = vec![
             r.label.job.0.to_string(),
             r.label.plugin.clone(),

@@ -170,11 +170,13 @@ pub fn write_worst_diffs(run_dir: &Path, rows: &[Row], n: usize) -> std::io::Res
             let Some(image) = &r.image else { continue };
             let out_path = run_dir.join(image);
             let out = crate::imagefile::read(&out_path)?;
-            let stem = r.label.scene.replace(['/', '\\'], "__");
-            let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");
             let reference = run_dir
                 .join("references")
-                .join(format!("{stem}-{}x{}.png", out.width, out.height));
+                .join(crate::run::reference::file_name(
+                    &r.label.scene,
+                    out.width,
+                    out.height,
+                ));
             let Ok(reference) = crate::imagefile::read(&reference) else {
                 continue;
             };

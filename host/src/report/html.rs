@@ -193,7 +193,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
                 "<tr><td>{}</td><td>{}</td><td>{}</td><td class=\"bad\">{}</td></tr>",
                 esc(&r.label.plugin),
                 esc(&r.label.scene),
-                esc(&r.label.suite),
+                esc(r.label.suite.as_str()),
                 esc(&r.status)
             );
         }
@@ -221,7 +221,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
 
     let images: Vec<&Row> = rows
         .iter()
-        .filter(|r| r.label.suite == "render" && r.image.is_some())
+        .filter(|r| r.label.suite == crate::measure::Suite::Render && r.image.is_some())
         .collect();
     if !images.is_empty() {
         h += "<h2>Images</h2>\n<p>The last frame of each render job; where the host wrote one, \

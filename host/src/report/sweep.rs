@@ -34,7 +34,10 @@ pub struct SweepPoint {
 /// Aggregates the sweep rows per (renderer, setting) and marks each renderer's Pareto front.
 pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
     let mut groups: BTreeMap<(String, String), Vec<&Row>> = BTreeMap::new();
-    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Sweep)
+    {
         if let Some(s) = &r.label.setting {
             groups
                 .entry((r.label.plugin.clone(), s.clone()))
@@ -45,7 +48,10 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
     // Scenes a renderer cannot run at any setting (it lacks a feature they use) say nothing
     // about its settings: they are left out of the comparison.
     let mut runnable: BTreeMap<(String, String), bool> = BTreeMap::new();
-    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Sweep)
+    {
         *runnable
             .entry((r.label.plugin.clone(), r.label.scene.clone()))
             .or_default() |= r.is_ok();
@@ -111,7 +117,7 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
     let frames = |plugin: &str, setting: &str| -> BTreeMap<String, String> {
         rows.iter()
             .filter(|r| {
-                r.label.suite == "sweep"
+                r.label.suite == crate::measure::Suite::Sweep
                     && r.label.plugin == plugin
                     && r.label.setting.as_deref() == Some(setting)
                     && r.is_ok()
@@ -198,7 +204,10 @@ pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
         "differing_pct",
         "pareto",
     ])?;
-    for r in rows.iter().filter(|r| r.label.suite == "sweep") {
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Sweep)
+    {
         w.write_record([
             r.label.plugin.clone(),
             r.label.setting.clone().unwrap_or_default(),
@@ -274,7 +283,7 @@ mod tests {
             knobs: Default::default(),
             width: 8,
             height: 8,
-            suite: "sweep".into(),
+            suite: crate::measure::Suite::Sweep,
             primitive: None,
             primitives: None,
             setting: Some(setting.into()),

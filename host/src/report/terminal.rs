@@ -129,31 +129,31 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
     };
     let render: Vec<Row> = rows
         .iter()
-        .filter(|r| r.label.suite == "render")
+        .filter(|r| r.label.suite == crate::measure::Suite::Render)
         .cloned()
         .collect();
     if !render.is_empty() {
         add("Render suite", "", summary_table(&render));
     }
-    let has = |suite: &str| rows.iter().any(|r| r.label.suite == suite);
-    if has("sweep") {
+    let has = |suite: crate::measure::Suite| rows.iter().any(|r| r.label.suite == suite);
+    if has(crate::measure::Suite::Sweep) {
         add("What accuracy costs", "what accuracy costs: each knob setting (others at defaults), means over the scenes; * = Pareto front (nothing both faster and more accurate)", sweep_table(&sweep_points(rows)));
     }
-    if has("tessellate") {
+    if has(crate::measure::Suite::Tessellate) {
         add(
             "Tessellation",
             "tessellation (parse and lowering are timed apart, see tessellation.csv)",
             tessellation_table(rows),
         );
     }
-    if has("scaling") {
+    if has(crate::measure::Suite::Scaling) {
         add(
             "Scaling",
             "scaling: tessellation time against primitive count (lines fitted to the median times)",
             fits_table(rows),
         );
     }
-    if has("tolerance") {
+    if has(crate::measure::Suite::Tolerance) {
         add("Tolerance sweep", "tolerance sweep: what accuracy costs (error = largest distance between a fill's mesh outline and its true outline, path units)", tolerance_table(rows));
     }
     out
@@ -288,7 +288,10 @@ pub fn tessellation_table(rows: &[Row]) -> comfy_table::Table {
         "ms (95% CI)",
         "skipped strokes",
     ]);
-    for r in rows.iter().filter(|r| r.label.suite == "tessellate") {
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Tessellate)
+    {
         let e = r.tessellate.as_ref();
         t.add_row([
             r.label.plugin.clone(),
@@ -374,7 +377,10 @@ pub fn tolerance_table(rows: &[Row]) -> comfy_table::Table {
         "max error",
         "status",
     ]);
-    for r in rows.iter().filter(|r| r.label.suite == "tolerance") {
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Tolerance)
+    {
         let e = r.tessellate.as_ref();
         t.add_row([
             r.label.plugin.clone(),
@@ -476,7 +482,7 @@ pub fn status_counts(rows: &[Row]) -> Vec<String> {
         *by_plugin
             .entry(&r.label.plugin)
             .or_default()
-            .entry(&r.status_kind)
+            .entry(r.status_kind.as_str())
             .or_default() += 1;
     }
     by_plugin
@@ -499,7 +505,8 @@ impl Reporter for TerminalReporter {
             Event::JobFinished { .. } => self.bar.inc(1),
             Event::Monitored { row, samples } => {
                 if let Some((scene, by)) = &mut self.cpu_table {
-                    if &row.label.scene == scene && row.label.suite == "render" {
+                    if &row.label.scene == scene && row.label.suite == crate::measure::Suite::Render
+                    {
                         by.entry(row.label.plugin.clone())
                             .or_default()
                             .extend(samples.iter().filter(|s| s.monitor == "sys").cloned());

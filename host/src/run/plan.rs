@@ -278,7 +278,7 @@ pub fn plan_render(
                     knobs: knob_text(&knobs),
                     width,
                     height,
-                    suite: "render".into(),
+                    suite: crate::measure::Suite::Render,
                     primitive: entry.generated.map(|g| primitive_label(g.0, g.2)),
                     primitives: entry.generated.map(|g| g.1),
                     setting: None,
@@ -322,8 +322,8 @@ fn tess_unsupported(info: &TessellatorInfo, s: &vgpu_plugin_api::Scene) -> Optio
 
 /// One tessellation suite to plan.
 pub struct TessSuite<'a> {
-    /// `tessellate`, `scaling` or `tolerance`.
-    pub name: &'a str,
+    /// `tessellate`, `scaling`, `tolerance` or `stability`.
+    pub suite: crate::measure::Suite,
     /// The scenes (indices into the run's scenes).
     pub scenes: &'a [usize],
     /// Knob values set per job on top of the command line (`tolerance` for the sweep); each
@@ -381,7 +381,7 @@ pub fn plan_tessellation(
                         knobs: knob_text(&knobs),
                         width: 0,
                         height: 0,
-                        suite: suite.name.to_string(),
+                        suite: suite.suite,
                         primitive: entry.generated.map(|g| primitive_label(g.0, g.2)),
                         primitives: entry.generated.map(|g| g.1),
                         setting: None,

@@ -9,6 +9,14 @@ use std::sync::Arc;
 use crate::analyze::image::Rgba;
 use crate::scene::SceneOptions;
 
+/// The file a scene's reference at `width` x `height` is kept in, under `references/`.
+pub fn file_name(scene_name: &str, width: u32, height: u32) -> String {
+    format!(
+        "{}-{width}x{height}.png",
+        crate::scene::file_stem(scene_name)
+    )
+}
+
 /// Samples per axis of a reference.
 pub const SUPERSAMPLE: u32 = 4;
 
@@ -86,11 +94,9 @@ impl References {
         })
         .map(Arc::new);
         if let (Some(img), Some(dir)) = (&made, &self.dir) {
-            let stem = name.replace(['/', '\\'], "__");
-            let stem = stem.trim_end_matches(".svgz").trim_end_matches(".svg");
             let _ = std::fs::create_dir_all(dir);
             let _ = crate::imagefile::write(
-                &dir.join(format!("{stem}-{width}x{height}.png")),
+                &dir.join(file_name(name, width, height)),
                 img.width,
                 img.height,
                 &img.data,

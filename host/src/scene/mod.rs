@@ -227,8 +227,27 @@ pub fn load_with(
     })
 }
 
+/// The file stem a scene's outputs are named by (its image, its reference): the scene's name
+/// relative to its assets folder, folders joined with `__`, without `.svg`/`.svgz`.
+pub fn file_stem(scene_name: &str) -> String {
+    let flat = scene_name.replace(['/', '\\'], "__");
+    flat.trim_end_matches(".svgz")
+        .trim_end_matches(".svg")
+        .to_string()
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn outputs_are_named_by_one_stem_rule() {
+        assert_eq!(file_stem("tiger.svg"), "tiger");
+        assert_eq!(file_stem("hard/deep/a.svgz"), "hard__deep__a");
+        assert_eq!(
+            crate::run::reference::file_name("maps/w.svg", 512, 256),
+            "maps__w-512x256.png"
+        );
+    }
+
     use super::*;
     use vgpu_plugin_api::Feature;
 

@@ -522,7 +522,7 @@ fn lyon_worker_round(
         ("strokes".to_string(), "off".to_string()),
     ];
     let suite = plan::TessSuite {
-        name: "tessellate",
+        suite: crate::measure::Suite::Tessellate,
         scenes: &[0],
         settings: &[],
         measure_error: false,

@@ -347,7 +347,7 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
                     let side = if job.scene % 2 == 0 { "base" } else { "with" };
                     job.plugin = pi;
                     job.samples = Some(samples);
-                    job.label.suite = "effects".into();
+                    job.label.suite = crate::measure::Suite::Effects;
                     job.label.setting = Some(format!("{}:{side}:{round}", pair.name));
                     job.label.job = crate::run::protocol::JobId(jobs.len() as u64);
                     jobs.push(job);

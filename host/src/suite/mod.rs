@@ -1,6 +1,28 @@
 //! The suites, one file each: each owns its options, its planning, its driver and its result
 //! type.
 
+/// How a command ended when it did not fail; `main` turns it into the exit code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// It finished (a run whose rows include failures still finished: they are results). 0.
+    Done,
+    /// `host compare` found a regression. 3.
+    Regressed,
+    /// Ctrl-C stopped a run; what was measured is kept and `--resume` finishes it. 130.
+    Interrupted,
+}
+
+impl Outcome {
+    /// The process exit code.
+    pub fn code(self) -> i32 {
+        match self {
+            Outcome::Done => 0,
+            Outcome::Regressed => 3,
+            Outcome::Interrupted => 130,
+        }
+    }
+}
+
 use std::path::Path;
 
 use anyhow::{bail, Result};

@@ -77,7 +77,7 @@ pub fn metamorphic_scenes() -> Vec<(String, String)> {
 
 /// A verdict on one (plugin, case).
 pub fn render_verdict(row: &Row) -> String {
-    if row.status_kind == "unsupported" {
+    if row.status_kind == crate::measure::StatusKind::Unsupported {
         return row.status.clone();
     }
     if !row.is_ok() {
@@ -97,7 +97,7 @@ pub fn render_verdict(row: &Row) -> String {
 
 /// A verdict on one (tessellator, case).
 pub fn tess_verdict(row: &Row) -> String {
-    if row.status_kind == "unsupported" {
+    if row.status_kind == crate::measure::StatusKind::Unsupported {
         return row.status.clone();
     }
     if !row.is_ok() {
@@ -247,7 +247,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         }
         if p.tessellator.is_some() {
             let suite = plan::TessSuite {
-                name: "stability",
+                suite: crate::measure::Suite::Stability,
                 scenes: &case_idx,
                 settings: &[],
                 measure_error: true,
@@ -263,8 +263,8 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     }
     for (i, job) in jobs.iter_mut().enumerate() {
         job.label.job = crate::run::protocol::JobId(i as u64);
-        if job.label.suite == "render" {
-            job.label.suite = "stability".into();
+        if job.label.suite == crate::measure::Suite::Render {
+            job.label.suite = crate::measure::Suite::Stability;
         }
     }
     let info = tool_run_info(
@@ -337,7 +337,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
                 .as_ref()
                 .map(|a| format!("{:.6}", a.worst_diff))
                 .unwrap_or_default(),
-            (r.status_kind == "invalid output").to_string(),
+            (r.status_kind == crate::measure::StatusKind::InvalidOutput).to_string(),
         ])?;
         table
             .entry(r.label.scene.clone())

@@ -186,7 +186,7 @@ impl Suites {
 
 /// Runs `host run` (and `host sweep`): plans every suite that applies, runs the jobs one at a
 /// time, and writes the run folder, the terminal tables and `report.html`.
-pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
+pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Outcome> {
     let resumed = match &given.resume {
         Some(dir) => {
             let info = RunInfo::read(dir)?;
@@ -322,7 +322,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
                             // Resolved to the render job's id below, once ids are given.
                             job.same_as = Some(crate::run::protocol::JobId(u64::MAX));
                         }
-                        job.label.suite = "sweep".into();
+                        job.label.suite = crate::measure::Suite::Sweep;
                         // A sweep visits many settings: fewer samples each.
                         // A sweep visits many settings: fewer samples each, as few as converge.
                         let base = args.sample_counts();
@@ -356,7 +356,9 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             if jobs[i].same_as.is_some() {
                 jobs[i].same_as = jobs[first..i]
                     .iter()
-                    .find(|r| r.label.suite == "render" && r.scene == jobs[i].scene)
+                    .find(|r| {
+                        r.label.suite == crate::measure::Suite::Render && r.scene == jobs[i].scene
+                    })
                     .map(|r| r.label.job);
             }
         }
@@ -369,7 +371,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         (
             suites.tessellate,
             plan::TessSuite {
-                name: "tessellate",
+                suite: crate::measure::Suite::Tessellate,
                 scenes: &asset_scenes,
                 settings: &[],
                 measure_error: false,
@@ -378,7 +380,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         (
             suites.scaling,
             plan::TessSuite {
-                name: "scaling",
+                suite: crate::measure::Suite::Scaling,
                 scenes: &scaling_scenes,
                 settings: &[],
                 measure_error: false,
@@ -387,7 +389,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
         (
             suites.tolerance,
             plan::TessSuite {
-                name: "tolerance",
+                suite: crate::measure::Suite::Tolerance,
                 scenes: &tolerance_scenes,
                 settings: &sweep,
                 measure_error: true,
@@ -569,9 +571,9 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<()> {
             "host: run interrupted; finish it with: host run --resume {}",
             run_dir.display()
         );
-        std::process::exit(130);
+        return Ok(crate::suite::Outcome::Interrupted);
     }
-    Ok(())
+    Ok(crate::suite::Outcome::Done)
 }
 
 /// A knob's default as the sweep writes its values (`on`, `4`, `area`, `0.1`).

@@ -93,7 +93,7 @@ impl Runner<'_> {
                 reason: format!("{status} (job {}, {})", job.label.job, job.label.scene),
             });
             row.status = status.to_string();
-            row.status_kind = status.kind().into();
+            row.status_kind = status.kind();
         }
     }
 
@@ -113,8 +113,7 @@ impl Runner<'_> {
     }
 
     pub(super) fn image_path(&self, job: &Job) -> PathBuf {
-        let scene = job.label.scene.replace(['/', '\\'], "__");
-        let stem = scene.trim_end_matches(".svgz").trim_end_matches(".svg");
+        let stem = crate::scene::file_stem(&job.label.scene);
         self.options
             .run_dir
             .join("images")
@@ -139,7 +138,7 @@ impl Runner<'_> {
 
 /// A scaling job's series (plugin, primitive, knobs) and its primitive count.
 pub(super) fn scaling_series(label: &crate::measure::JobLabel) -> Option<(String, usize)> {
-    if label.suite != "scaling" {
+    if label.suite != crate::measure::Suite::Scaling {
         return None;
     }
     let n = label.primitives?;
