@@ -7,8 +7,10 @@
 pub mod discover;
 
 pub mod cabi;
+
 pub mod error;
 
+use crate::run::protocol::Probe;
 use std::path::{Path, PathBuf};
 
 use abi_stable::library::lib_header_from_path;
@@ -21,8 +23,6 @@ use vgpu_plugin_api::{
 use std::io::Read;
 use std::process::{Command, Stdio};
 use std::time::Duration;
-
-use serde::{Deserialize, Serialize};
 
 use crate::load::discover::{Origin, PluginCandidate};
 use crate::load::error::{map_library_error, LoadError};
@@ -39,17 +39,6 @@ pub struct Refusal {
     pub origin: Origin,
     /// Why.
     pub error: LoadError,
-}
-
-/// What a plugin file provides, as read by a probe.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-pub struct Probe {
-    /// Renderer description, if it is one.
-    pub renderer: Option<RendererInfo>,
-    /// Tessellator description, if it is one.
-    pub tessellator: Option<TessellatorInfo>,
-    /// Monitor description, if it is one.
-    pub monitor: Option<MonitorInfo>,
 }
 
 /// A plugin that loaded (in a probe process) and the roles it provides. The host process

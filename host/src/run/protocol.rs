@@ -1,4 +1,6 @@
-//! The worker protocol: JSON lines between the runner and a `host worker` child.
+//! The protocols of the host's children, JSON lines each: the plugin worker's (requests and
+//! replies between the runner and `host worker`), the monitor worker's ([`MonitorReply`]) and
+//! the load probe's ([`Probe`]).
 //!
 //! Requests go to the worker's stdin. Replies come back on the file descriptor that was the
 //! worker's stdout when it started; the worker points its own fd 1 at stderr before loading a
@@ -7,7 +9,9 @@
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
-use vgpu_plugin_api::{Counter, InitOptions, KnobSetting, Mesh, Property};
+use vgpu_plugin_api::{
+    Counter, InitOptions, KnobSetting, Mesh, MonitorInfo, Property, RendererInfo, TessellatorInfo,
+};
 
 /// A job's id, unique within a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -285,4 +289,41 @@ pub enum Reply {
         /// Samples, or where it failed.
         result: Result<Samples, Failure>,
     },
+}
+
+/// What a monitor plugin's worker (`host worker --monitor`) answers.
+#[derive(Debug, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MonitorReply {
+    /// Loaded; these are its channels.
+    Ready {
+        /// Channel names.
+        channels: Vec<String>,
+    },
+    /// Could not load or construct the monitor.
+    Failed {
+        /// Why.
+        message: String,
+    },
+    /// One poll's values.
+    Samples {
+        /// Channel values.
+        values: Vec<(String, f64)>,
+    },
+    /// The poll returned an error.
+    Error {
+        /// Why.
+        message: String,
+    },
+}
+
+/// What a plugin file provides, as read by a probe.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+pub struct Probe {
+    /// Renderer description, if it is one.
+    pub renderer: Option<RendererInfo>,
+    /// Tessellator description, if it is one.
+    pub tessellator: Option<TessellatorInfo>,
+    /// Monitor description, if it is one.
+    pub monitor: Option<MonitorInfo>,
 }

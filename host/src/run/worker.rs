@@ -68,9 +68,9 @@ pub fn probe(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> 
 }
 
 /// Entry point of `host worker --monitor`: loads a monitor plugin, answers each `poll` line on
-/// stdin with one [`MonitorReply`](crate::run::monitor::plugin::MonitorReply) line, exits at end of input.
+/// stdin with one [`MonitorReply`](crate::run::protocol::MonitorReply) line, exits at end of input.
 pub fn monitor(plugin_file: &Path, policy: Option<&Policy>) -> anyhow::Result<()> {
-    use crate::run::monitor::plugin::MonitorReply;
+    use crate::run::protocol::MonitorReply;
     let mut channel = BufWriter::new(take_protocol_channel()?);
     let confined = confine(policy);
     let mut send = |reply: &MonitorReply| -> std::io::Result<()> {

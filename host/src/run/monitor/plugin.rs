@@ -1,6 +1,6 @@
 //! Monitor plugins: each runs in its own monitor worker and is polled over its protocol.
 
-use serde::{Deserialize, Serialize};
+use crate::run::protocol::MonitorReply;
 use std::io::{BufRead, BufReader, Write};
 use std::os::fd::AsRawFd;
 use std::path::Path;
@@ -8,32 +8,6 @@ use std::process::{ChildStdin, ChildStdout};
 use std::time::Duration;
 
 use crate::run::monitor::sources::{Source, Values};
-
-/// What a monitor plugin's worker (`host worker --monitor`) answers.
-#[derive(Debug, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MonitorReply {
-    /// Loaded; these are its channels.
-    Ready {
-        /// Channel names.
-        channels: Vec<String>,
-    },
-    /// Could not load or construct the monitor.
-    Failed {
-        /// Why.
-        message: String,
-    },
-    /// One poll's values.
-    Samples {
-        /// Channel values.
-        values: Values,
-    },
-    /// The poll returned an error.
-    Error {
-        /// Why.
-        message: String,
-    },
-}
 
 /// How long a monitor plugin may take to answer one poll before it is stopped.
 pub(crate) const PLUGIN_POLL_LIMIT: Duration = Duration::from_secs(1);
