@@ -188,6 +188,50 @@ impl Features {
         Feature::all().collect()
     }
 
+    /// What most vector renderers draw, the starting point of a renderer's declaration: both
+    /// fill rules; strokes with dashes, miter, round and bevel joins and every cap; solid,
+    /// linear and radial paints with every spread; group opacity, clip paths, masks; text (as
+    /// the host's paths). Add and remove with [`Features::with`] and [`Features::without`].
+    pub fn common() -> Features {
+        [
+            Feature::FILL_NONZERO,
+            Feature::FILL_EVENODD,
+            Feature::STROKE,
+            Feature::STROKE_DASH,
+            Feature::JOIN_MITER,
+            Feature::JOIN_ROUND,
+            Feature::JOIN_BEVEL,
+            Feature::CAP_BUTT,
+            Feature::CAP_ROUND,
+            Feature::CAP_SQUARE,
+            Feature::PAINT_SOLID,
+            Feature::PAINT_LINEAR,
+            Feature::PAINT_RADIAL,
+            Feature::SPREAD_PAD,
+            Feature::SPREAD_REFLECT,
+            Feature::SPREAD_REPEAT,
+            Feature::GROUP_OPACITY,
+            Feature::CLIP_PATH,
+            Feature::MASK,
+            Feature::TEXT,
+        ]
+        .into_iter()
+        .collect()
+    }
+
+    /// The set with `fs` added.
+    pub fn with(mut self, fs: &[Feature]) -> Features {
+        for &f in fs {
+            self.insert(f);
+        }
+        self
+    }
+
+    /// The set without `fs`.
+    pub fn without(self, fs: &[Feature]) -> Features {
+        self.difference(&fs.iter().copied().collect())
+    }
+
     /// Adds `f`.
     pub fn insert(&mut self, f: Feature) {
         self.bits[(f.0 / 64) as usize] |= 1u64 << (f.0 % 64);
@@ -267,6 +311,18 @@ impl<'de> Deserialize<'de> for Features {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_declaration_starts_from_the_common_set() {
+        let common = Features::common();
+        assert!(common.contains(Feature::MASK) && common.contains(Feature::TEXT));
+        assert!(!common.contains(Feature::IMAGE) && !common.contains(Feature::JOIN_MITER_CLIP));
+        let f = common
+            .with(&[Feature::IMAGE])
+            .without(&[Feature::MASK, Feature::PATTERN]);
+        assert!(f.contains(Feature::IMAGE) && !f.contains(Feature::MASK));
+        assert_eq!(f.iter().count(), common.iter().count());
+    }
 
     #[test]
     fn names_round_trip_for_every_feature() {

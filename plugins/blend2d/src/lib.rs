@@ -313,28 +313,7 @@ fn draw(ctx: &mut Context, list: &[Op], w: i32, h: i32) -> Result<(), PluginErro
 }
 
 fn supported_features() -> Features {
-    let mut f: Features = [
-        Feature::FILL_NONZERO,
-        Feature::FILL_EVENODD,
-        Feature::STROKE,
-        Feature::JOIN_MITER,
-        Feature::JOIN_MITER_CLIP,
-        Feature::JOIN_ROUND,
-        Feature::JOIN_BEVEL,
-        Feature::CAP_BUTT,
-        Feature::CAP_ROUND,
-        Feature::CAP_SQUARE,
-        Feature::PAINT_SOLID,
-        Feature::PAINT_LINEAR,
-        Feature::PAINT_RADIAL,
-        Feature::SPREAD_PAD,
-        Feature::SPREAD_REFLECT,
-        Feature::SPREAD_REPEAT,
-        Feature::GROUP_OPACITY,
-        Feature::TEXT,
-    ]
-    .into_iter()
-    .collect();
+    let mut f: Features = Features::common().with(&[Feature::JOIN_MITER_CLIP]).without(&[Feature::STROKE_DASH, Feature::CLIP_PATH, Feature::MASK]);
     for mode in 1..=11u8 {
         if let Some(b) = Feature::blend(api::BlendMode(mode)) {
             f.insert(b);

@@ -221,25 +221,13 @@ fn framebuffer(device: &GLDevice, size: Vector2I) -> GLFramebuffer {
 }
 
 fn supported_features() -> Features {
-    [
-        Feature::FILL_NONZERO,
-        Feature::FILL_EVENODD,
-        Feature::STROKE,
-        Feature::STROKE_DASH,
-        Feature::JOIN_MITER,
-        Feature::JOIN_ROUND,
-        Feature::JOIN_BEVEL,
-        Feature::CAP_BUTT,
-        Feature::CAP_ROUND,
-        Feature::CAP_SQUARE,
-        Feature::PAINT_SOLID,
-        Feature::PAINT_LINEAR,
-        Feature::SPREAD_PAD,
-        Feature::CLIP_PATH,
-        Feature::TEXT,
-    ]
-    .into_iter()
-    .collect()
+    Features::common().without(&[
+        Feature::PAINT_RADIAL,
+        Feature::SPREAD_REFLECT,
+        Feature::SPREAD_REPEAT,
+        Feature::GROUP_OPACITY,
+        Feature::MASK,
+    ])
 }
 
 fn transform(t: &api::Transform) -> Transform2F {

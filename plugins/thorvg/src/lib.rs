@@ -413,30 +413,7 @@ fn add(scene: &mut tvg::Scene<'static>, node: Node) -> Result<(), PluginError> {
 }
 
 fn supported_features() -> Features {
-    let mut f: Features = [
-        Feature::FILL_NONZERO,
-        Feature::FILL_EVENODD,
-        Feature::STROKE,
-        Feature::STROKE_DASH,
-        Feature::JOIN_MITER,
-        Feature::JOIN_ROUND,
-        Feature::JOIN_BEVEL,
-        Feature::CAP_BUTT,
-        Feature::CAP_ROUND,
-        Feature::CAP_SQUARE,
-        Feature::PAINT_SOLID,
-        Feature::PAINT_LINEAR,
-        Feature::PAINT_RADIAL,
-        Feature::SPREAD_PAD,
-        Feature::SPREAD_REFLECT,
-        Feature::SPREAD_REPEAT,
-        Feature::GROUP_OPACITY,
-        Feature::CLIP_PATH,
-        Feature::MASK,
-        Feature::TEXT,
-    ]
-    .into_iter()
-    .collect();
+    let mut f: Features = Features::common();
     for mode in 1..=15u8 {
         if let Some(b) = Feature::blend(api::BlendMode(mode)) {
             f.insert(b);

@@ -41,31 +41,7 @@ pub struct WgpuTess {
 }
 
 fn supported_features() -> Features {
-    [
-        Feature::FILL_NONZERO,
-        Feature::FILL_EVENODD,
-        Feature::STROKE,
-        Feature::STROKE_DASH,
-        Feature::JOIN_MITER,
-        Feature::JOIN_MITER_CLIP,
-        Feature::JOIN_ROUND,
-        Feature::JOIN_BEVEL,
-        Feature::CAP_BUTT,
-        Feature::CAP_ROUND,
-        Feature::CAP_SQUARE,
-        Feature::PAINT_SOLID,
-        Feature::PAINT_LINEAR,
-        Feature::PAINT_RADIAL,
-        Feature::SPREAD_PAD,
-        Feature::SPREAD_REFLECT,
-        Feature::SPREAD_REPEAT,
-        Feature::GROUP_OPACITY,
-        Feature::CLIP_PATH,
-        Feature::MASK,
-        Feature::TEXT,
-    ]
-    .into_iter()
-    .collect()
+    Features::common().with(&[Feature::JOIN_MITER_CLIP])
 }
 
 impl RendererPlugin for WgpuTess {
