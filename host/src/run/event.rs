@@ -64,8 +64,9 @@ pub enum Event<'a> {
 
 /// Receives events.
 pub trait Reporter {
-    /// Handles one event. Errors are the reporter's to surface (a file reporter that cannot
-    /// write stops the run via `failed`).
+    /// Handles one event. Errors are the reporter's to surface: a file reporter that cannot
+    /// write keeps the first error (`FileReporter::error`) and the suite fails with it at the
+    /// end, naming the incomplete results folder.
     fn event(&mut self, event: &Event<'_>);
 }
 
