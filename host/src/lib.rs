@@ -15,6 +15,7 @@
 //! import loop, on I/O in `analyze`, on `report` reaching the runner or worker, and on the
 //! worker reaching `report`. `trace`, `machine` and `imagefile` are leaves every stage may use.
 
+pub mod out;
 pub mod trace;
 pub mod machine;
 pub mod imagefile;

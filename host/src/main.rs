@@ -9,7 +9,7 @@ fn main() {
         Ok(outcome) => outcome.code(),
         Err(e) => {
             let chain: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-            eprintln!("host: {}", chain.join(": "));
+            vgpu_host::errln!("host: {}", chain.join(": "));
             1
         }
     };

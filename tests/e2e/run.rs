@@ -243,3 +243,83 @@ fn anti_alias_knob_changes_the_image() {
     }
     assert_ne!(images[0], images[1]);
 }
+
+/// Runs `host args` with its stdout (and stderr when `both`) read by a pipe that closes after
+/// the first line, as `host ... | head -1` does.
+fn host_into_closed_pipe(args: &[&str], both: bool) -> (std::process::ExitStatus, String) {
+    use std::io::BufRead;
+    let mut cmd = std::process::Command::new(crate::support::host_bin());
+    cmd.current_dir(crate::support::root())
+        .args(args)
+        .env("VGPU_NO_HOST_COST", "1")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped());
+    let mut child = cmd.spawn().unwrap();
+    let stdout = child.stdout.take().unwrap();
+    let stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        let mut first = String::new();
+        let _ = std::io::BufReader::new(stdout).read_line(&mut first);
+        // The pipe closes here, with the rest of the output unread.
+    });
+    let err = std::thread::spawn(move || {
+        let mut text = String::new();
+        let mut r = std::io::BufReader::new(stderr);
+        if both {
+            let _ = r.read_line(&mut text);
+        } else {
+            let _ = std::io::Read::read_to_string(&mut r, &mut text);
+        }
+        text
+    });
+    reader.join().unwrap();
+    let text = err.join().unwrap();
+    (child.wait().unwrap(), text)
+}
+
+#[test]
+fn a_closed_pipe_ends_the_output_not_the_command() {
+    // More output than a pipe holds (64 KiB), so the writes after the reader left fail.
+    let many = tempfile::tempdir().unwrap();
+    for i in 0..1000 {
+        std::fs::write(
+            many.path()
+                .join(format!("scene-with-a-long-name-{i:04}.svg")),
+            crate::support::SQUARE,
+        )
+        .unwrap();
+    }
+    let (status, stderr) = host_into_closed_pipe(
+        &["scenes", "--assets", many.path().to_str().unwrap()],
+        false,
+    );
+    assert!(status.success(), "{status:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    // A run whose reader went away still finishes its folder and report.
+    let out = tempfile::tempdir().unwrap();
+    let scenes = crate::support::scene_dir(&[], &[("sq.svg", crate::support::SQUARE.as_bytes())]);
+    let (status, stderr) = host_into_closed_pipe(
+        &[
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--frames",
+            "2",
+            "--dry",
+            "1",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        true,
+    );
+    assert!(status.success(), "{status:?}: {stderr}");
+    let dir = only_run_dir(out.path());
+    let info: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["state"], "complete");
+    assert!(dir.join("report.html").exists());
+}

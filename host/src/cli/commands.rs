@@ -23,7 +23,7 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
     let (old_rows, old_info) = crate::report::compare::read_run(&args.old)?;
     let (new_rows, new_info) = crate::report::compare::read_run(&args.new)?;
     for c in crate::report::compare::caveats(&old_info, &new_info) {
-        eprintln!("host: warning: {c}");
+        crate::errln!("host: warning: {c}");
     }
     let th = crate::report::compare::Thresholds {
         time: args.threshold,
@@ -32,7 +32,7 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
         judge_noisy: args.judge_noisy,
     };
     let c = crate::report::compare::compare(&old_rows, &new_rows, th);
-    print!("{}", crate::report::compare::render(&c, th, args.all));
+    crate::out!("{}", crate::report::compare::render(&c, th, args.all));
     if let Some(path) = &args.csv {
         crate::report::compare::write_csv(path, &c)
             .with_context(|| format!("cannot write {}", path.display()))?;
@@ -66,7 +66,7 @@ pub(crate) fn generate_files(args: &GenerateArgs) -> Result<()> {
         };
         std::fs::write(&path, generate::generate(&options))
             .with_context(|| format!("cannot write {}", path.display()))?;
-        println!("{}", path.display());
+        crate::outln!("{}", path.display());
     }
     Ok(())
 }
@@ -110,16 +110,16 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
         }
     }
     if reg.plugins.is_empty() {
-        println!("no plugins found (build them with `cargo build --release --workspace`)");
+        crate::outln!("no plugins found (build them with `cargo build --release --workspace`)");
     } else {
-        println!("{t}");
+        crate::outln!("{t}");
     }
     if args.verbose {
         for p in &reg.plugins {
             if let Some(r) = &p.renderer {
-                println!("\n{} features: {}", r.name, r.features);
+                crate::outln!("\n{} features: {}", r.name, r.features);
                 for k in r.knobs.iter() {
-                    println!(
+                    crate::outln!(
                         "  knob {} = {} ({})  {}",
                         k.name,
                         k.kind.default_value(),
@@ -129,12 +129,14 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
                 }
             }
             if let Some(tess) = &p.tessellator {
-                println!(
+                crate::outln!(
                     "\n{} tessellates: fill {}, stroke {}",
-                    tess.name, tess.fill, tess.stroke
+                    tess.name,
+                    tess.fill,
+                    tess.stroke
                 );
                 for k in tess.knobs.iter() {
-                    println!(
+                    crate::outln!(
                         "  knob {} = {} ({})  {}",
                         k.name,
                         k.kind.default_value(),
@@ -145,7 +147,7 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
             }
             if let Some(m) = &p.monitor {
                 let channels: Vec<&str> = m.channels.iter().map(|c| c.as_str()).collect();
-                println!(
+                crate::outln!(
                     "\n{} monitors: {} (suggested {} Hz: --monitor {}={}hz)",
                     m.name,
                     channels.join(", "),
@@ -157,7 +159,7 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
         }
     }
     for r in &reg.refused {
-        println!("refused: {}: {}", r.path.display(), r.error);
+        crate::outln!("refused: {}: {}", r.path.display(), r.error);
     }
     let not_built: Vec<_> = crate::load::discover::system_plugins()
         .into_iter()
@@ -171,7 +173,7 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
             .collect();
         apt.sort();
         apt.dedup();
-        println!(
+        crate::outln!(
             "not built: {} (apt-get install -y {}, then host/contrib/build-system-plugins.sh; see README, More renderers)",
             names.join(", "),
             apt.join(" ")
@@ -235,6 +237,6 @@ pub(crate) fn scenes(args: &ScenesArgs) -> Result<()> {
         }
         t.add_row(row);
     }
-    println!("{t}");
+    crate::outln!("{t}");
     Ok(())
 }

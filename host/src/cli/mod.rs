@@ -210,7 +210,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
             let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;
             let path = crate::report::html::write_report(&args.run_dir, &info, &rows)
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
-            println!("report: {}", path.display());
+            crate::outln!("report: {}", path.display());
             Ok(Outcome::Done)
         }
         Commands::CheckPlugin(args) => {

@@ -468,9 +468,9 @@ pub fn monitor_lines(rows: &[Row]) {
         if let Some(b) = ms.iter().filter_map(|m| m.gpu_mem_peak_bytes).max() {
             line += &format!(", peak GPU memory {:.1} MB", b as f64 / 1048576.0);
         }
-        println!("{line}");
+        crate::outln!("{line}");
         if missed > 0 {
-            eprintln!("host: warning: monitors of `{plugin}` missed {missed} deadlines (sampled late by more than one period)");
+            crate::errln!("host: warning: monitors of `{plugin}` missed {missed} deadlines (sampled late by more than one period)");
         }
     }
 }
@@ -514,42 +514,43 @@ impl Reporter for TerminalReporter {
                 }
             }
             Event::MonitorStopped { message } | Event::Warned { message } => {
-                self.bar.suspend(|| eprintln!("host: {message}"));
+                self.bar.suspend(|| crate::errln!("host: {message}"));
             }
             Event::WorkerLost { plugin, reason } => {
-                self.bar
-                    .suspend(|| eprintln!("host: worker of `{plugin}` lost: {reason}; restarting"));
+                self.bar.suspend(|| {
+                    crate::errln!("host: worker of `{plugin}` lost: {reason}; restarting")
+                });
             }
             Event::RunFinished { rows, interrupted } => {
                 self.bar.finish_and_clear();
                 if !self.tables {
                     for line in status_counts(rows) {
-                        println!("{line}");
+                        crate::outln!("{line}");
                     }
                     return;
                 }
                 for t in result_tables(rows) {
                     if !t.caption.is_empty() {
-                        println!("{}", t.caption);
+                        crate::outln!("{}", t.caption);
                     }
-                    println!("{}", t.table);
+                    crate::outln!("{}", t.table);
                 }
                 for line in status_counts(rows) {
-                    println!("{line}");
+                    crate::outln!("{line}");
                 }
                 for line in qualified_lines(rows) {
-                    println!("{line}");
+                    crate::outln!("{line}");
                 }
                 for line in identical_settings(&sweep_points(rows)) {
-                    println!("{line}");
+                    crate::outln!("{line}");
                 }
                 monitor_lines(rows);
                 if let Some((scene, by)) = &self.cpu_table {
-                    println!("CPU split per second while rendering {scene} (% of all cores, from /proc/stat)");
-                    println!("{}", cpu_split_table(by));
+                    crate::outln!("CPU split per second while rendering {scene} (% of all cores, from /proc/stat)");
+                    crate::outln!("{}", cpu_split_table(by));
                 }
                 if *interrupted {
-                    println!("interrupted: {} jobs finished", rows.len());
+                    crate::outln!("interrupted: {} jobs finished", rows.len());
                 }
             }
         }

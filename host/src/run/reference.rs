@@ -87,7 +87,7 @@ impl References {
             self.render(svg_path, width, height)
         }))
         .unwrap_or_else(|_| {
-            eprintln!(
+            crate::errln!(
                 "host: resvg panicked rendering the reference of {name}; no reference for it"
             );
             None

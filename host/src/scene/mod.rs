@@ -139,7 +139,7 @@ pub fn confined_resolver(roots: Vec<PathBuf>, warn: bool) -> usvg::ImageHrefReso
                 Some(real) => default(real.to_str()?, opts),
                 None => {
                     if warn {
-                        eprintln!(
+                        crate::errln!(
                         "host: image `{href}` is outside the scene's resource folders; not read"
                     );
                     }

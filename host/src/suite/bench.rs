@@ -309,13 +309,14 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         budget_ms: 0,
         target_ci: 0.0,
     };
-    println!(
+    crate::outln!(
         "scene {name} at {w}x{h}, {} wet frames per round, {} rounds",
-        samples.wet, args.rounds
+        samples.wet,
+        args.rounds
     );
     let sandbox = crate::run::plan::sandbox_for(&scenes, &SceneOptions::default());
     let sandboxed = sandbox.policy().is_some();
-    println!("sandbox: {}", sandbox.describe());
+    crate::outln!("sandbox: {}", sandbox.describe());
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
     let mut header = vec![
@@ -407,13 +408,13 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
         b
     });
     t.add_row(line);
-    println!("{t}");
+    crate::outln!("{t}");
     let verdict = if r <= 1.05 { "within" } else { "OVER" };
-    println!(
+    crate::outln!(
         "worker / in-process wet-frame median ratio: {r:.4} ({verdict} the 1.05 target); null plugin: {n:.0} ns per frame"
     );
     if let Some(b) = sandbox_ratio {
-        println!("sandboxed / unconfined worker wet-frame median ratio: {b:.4}");
+        crate::outln!("sandboxed / unconfined worker wet-frame median ratio: {b:.4}");
     }
     if let Some(path) = &args.csv {
         let mut w = csv::Writer::from_path(path)?;
@@ -570,9 +571,11 @@ pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()
         .iter()
         .filter(|c| matches!(c, vgpu_plugin_api::Command::Fill(_)))
         .count();
-    println!(
+    crate::outln!(
         "scene {name}: {fills} filled paths, tolerance {}, {} calls per round, {} rounds",
-        args.tolerance, args.samples, args.rounds
+        args.tolerance,
+        args.samples,
+        args.rounds
     );
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
@@ -615,9 +618,11 @@ pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()
         format!("{r:.4}"),
         String::new(),
     ]);
-    println!("{t}");
+    crate::outln!("{t}");
     let verdict = if r <= 1.05 { "within" } else { "OVER" };
-    println!("plugin / in-process tessellation median ratio: {r:.4} ({verdict} the 1.05 target)");
+    crate::outln!(
+        "plugin / in-process tessellation median ratio: {r:.4} ({verdict} the 1.05 target)"
+    );
     if let Some(path) = &args.csv {
         let mut w = csv::Writer::from_path(path)?;
         w.write_record(["round", "in_process_ns", "plugin_ns", "ratio", "triangles"])?;

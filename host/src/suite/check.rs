@@ -191,10 +191,10 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
         origin: crate::load::discover::Origin::Explicit,
     };
     let reg = Registry::load_all(&[candidate]);
-    println!("checking {}", path.display());
+    crate::outln!("checking {}", path.display());
     if let Some(r) = reg.refused.first() {
-        println!("FAIL  load: {}", r.error);
-        println!("1 check failed: the file does not load");
+        crate::outln!("FAIL  load: {}", r.error);
+        crate::outln!("1 check failed: the file does not load");
         return Ok(false);
     }
     let Some(plugin) = reg.plugins.first() else {
@@ -202,7 +202,7 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
     };
     let suite = match (&plugin.renderer, &plugin.tessellator) {
         (Some(r), _) => {
-            println!(
+            crate::outln!(
                 "pass  load: renderer `{}` {} ({}, {} input), {} features, {} knobs",
                 r.name,
                 r.version,
@@ -214,11 +214,11 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
             "render"
         }
         (None, Some(t)) => {
-            println!("pass  load: tessellator `{}` {}", t.name, t.version);
+            crate::outln!("pass  load: tessellator `{}` {}", t.name, t.version);
             "tessellate"
         }
         (None, None) => {
-            println!("pass  load: a monitor; nothing more to check here");
+            crate::outln!("pass  load: a monitor; nothing more to check here");
             return Ok(true);
         }
     };
@@ -280,10 +280,10 @@ pub fn check_plugin(path: &Path, timeout_s: u64) -> Result<bool> {
         } else {
             "pass"
         };
-        println!("{tag}  {}: {}", c.what, c.detail);
+        crate::outln!("{tag}  {}: {}", c.what, c.detail);
     }
     let passed = checks.len() - failed - skipped;
-    println!(
+    crate::outln!(
         "{passed} passed, {failed} failed, {skipped} skipped (features not declared){}",
         if failed > 0 {
             format!("; the run is kept in {}", run_dir.display())

@@ -365,7 +365,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         );
     }
     let options = conf::scene_options(&args.corpus);
-    eprintln!("host: {} tests; loading scenes", cases.len());
+    crate::errln!("host: {} tests; loading scenes", cases.len());
     let scenes = conf::scenes(&cases, &options);
     plan::check_knob_names(&renderers, &args.knobs)?;
     let jobs = plan::plan_render(
@@ -477,8 +477,8 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
             t.add_row(row);
         }
     }
-    println!("{t}");
-    println!(
+    crate::outln!("{t}");
+    crate::outln!(
         "strict: no pixel differs by more than 1 on any channel (resvg's rule); tolerant: mean error <= {}% and <= {}% of pixels differ",
         conf::TOLERANT_MAE * 100.0,
         conf::TOLERANT_PIXELS * 100.0
@@ -519,7 +519,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
             .iter()
             .filter(|o| o.plugin == "resvg" && o.verdict == Verdict::Strict)
             .count();
-        println!(
+        crate::outln!(
             "resvg strict passes: plugin through the host {plugin_pass}, resvg called directly {direct_pass} (of {}): {}",
             cases.len(),
             if plugin_pass == direct_pass { "the host changes nothing" } else { "MISMATCH" }
@@ -532,6 +532,6 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
         w.flush()?;
     }
     finish_run_info(info, &run_dir)?;
-    println!("results: {}", run_dir.display());
+    crate::outln!("results: {}", run_dir.display());
     Ok(())
 }

@@ -415,12 +415,13 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
             c.status.clone(),
         ]);
     }
-    println!("{t}");
-    println!(
+    crate::outln!("{t}");
+    crate::outln!(
         "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
-        args.shapes, args.rounds
+        args.shapes,
+        args.rounds
     );
     finish_run_info(info, &run_dir)?;
-    println!("results: {}", run_dir.display());
+    crate::outln!("results: {}", run_dir.display());
     Ok(())
 }

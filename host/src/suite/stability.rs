@@ -465,11 +465,11 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         }));
         t.add_row(row);
     }
-    println!("{t}");
+    crate::outln!("{t}");
     for b in &breakdowns {
-        println!("{b}");
+        crate::outln!("{b}");
     }
-    println!(
+    crate::outln!(
         "stable: at most {}% of pixels visibly off the reference (a channel off by more than {} of 255, at full and half resolution, unmatched one pixel away); tessellations conserve each fill's exact area within perimeter x (tolerance + 4 ulps); metamorphic: within {}% and {}% of the untransformed rendering",
         st::STABLE_PIXELS * 100.0,
         crate::analyze::image::LARGE_DIFF,
@@ -477,6 +477,6 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         st::META_PIXELS * 100.0
     );
     finish_run_info(info, &run_dir)?;
-    println!("results: {}", run_dir.display());
+    crate::outln!("results: {}", run_dir.display());
     Ok(())
 }

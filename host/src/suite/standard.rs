@@ -246,7 +246,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     let mut scenes = plan::load_scenes(&files, &args.scenes.options());
     for s in &scenes {
         if let Err(e) = &s.loaded {
-            eprintln!("host: {}: {e}", s.path.display());
+            crate::errln!("host: {}: {e}", s.path.display());
         }
     }
     let asset_scenes: Vec<usize> = (0..scenes.len()).collect();
@@ -432,7 +432,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                 }
             }
             info.state = "running".into();
-            eprintln!(
+            crate::errln!(
                 "host: resuming {}: {} of {} jobs already recorded",
                 dir.display(),
                 done.len(),
@@ -450,7 +450,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         }
     };
     let sandbox = crate::run::plan::sandbox_for(&scenes, &args.scenes.options());
-    eprintln!("host: sandbox: {}", sandbox.describe());
+    crate::errln!("host: sandbox: {}", sandbox.describe());
     info.options.insert("sandbox".into(), sandbox.describe());
     info.write(&run_dir)?;
     let profile: Vec<report::files::ProfileLine<'_>> = scenes
@@ -543,10 +543,10 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         // What the harness itself costs, in this run, on this machine (a few seconds).
         match crate::suite::bench::host_cost(&reg) {
             Ok(cost) => {
-                println!("{}", cost.line());
+                crate::outln!("{}", cost.line());
                 info.host_cost = Some(cost);
             }
-            Err(e) => eprintln!("host: host cost not measured: {e:#}"),
+            Err(e) => crate::errln!("host: host cost not measured: {e:#}"),
         }
     }
     info.state = if interrupted {
@@ -564,10 +564,10 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     let all_rows = crate::report::read_rows(&run_dir.join("measurements.jsonl"))?;
     let report = crate::report::html::write_report(&run_dir, &info, &all_rows)
         .with_context(|| format!("cannot write {}/report.html", run_dir.display()))?;
-    println!("report: {}", report.display());
-    println!("results: {}", run_dir.display());
+    crate::outln!("report: {}", report.display());
+    crate::outln!("results: {}", run_dir.display());
     if interrupted {
-        eprintln!(
+        crate::errln!(
             "host: run interrupted; finish it with: host run --resume {}",
             run_dir.display()
         );

@@ -156,7 +156,7 @@ impl<'a> Runner<'a> {
                 policy.as_ref().map(|p| (p, work_dir.path())),
             );
             for note in notes {
-                eprintln!("host: {note}");
+                crate::errln!("host: {note}");
             }
             set
         });
