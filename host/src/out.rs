@@ -1,7 +1,7 @@
 //! Standard output that survives a closed pipe: `host scenes | head` and `host run | head`
 //! stop printing when the reader goes away instead of panicking, and the command finishes
 //! its work (a run still writes its folder and report). Use [`outln!`](crate::outln),
-//! [`out!`](crate::out) and [`errln!`](crate::errln) instead of `println!`, `print!` and
+//! [`out!`](crate::out!) and [`errln!`](crate::errln) instead of `println!`, `print!` and
 //! `eprintln!`.
 
 use std::io::Write;
