@@ -91,25 +91,14 @@ fn paint(p: &Paint, opacity: f32) -> Result<sk::Paint<'static>, PluginError> {
 
 impl RendererPlugin for MyRenderer {
     fn info(&self) -> RendererInfo {
-        let features: Features = [
-            Feature::FILL_NONZERO,
-            Feature::FILL_EVENODD,
-            Feature::STROKE,
-            Feature::STROKE_DASH,
-            Feature::JOIN_MITER,
-            Feature::JOIN_ROUND,
-            Feature::JOIN_BEVEL,
-            Feature::CAP_BUTT,
-            Feature::CAP_ROUND,
-            Feature::CAP_SQUARE,
-            Feature::PAINT_SOLID,
-            Feature::PAINT_LINEAR,
-            Feature::SPREAD_PAD,
-            Feature::SPREAD_REFLECT,
-            Feature::SPREAD_REPEAT,
-        ]
-        .into_iter()
-        .collect();
+        // What most renderers draw, less what this one does not (yet).
+        let features = Features::common().without(&[
+            Feature::PAINT_RADIAL,
+            Feature::GROUP_OPACITY,
+            Feature::CLIP_PATH,
+            Feature::MASK,
+            Feature::TEXT,
+        ]);
         RendererInfo {
             name: "my-renderer".into(),
             version: "0.1.0 (tiny-skia 0.12)".into(),
