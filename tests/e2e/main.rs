@@ -5,6 +5,7 @@ mod support;
 mod accuracy;
 mod check;
 mod compare;
+mod conformance;
 mod cplugin;
 mod effects;
 mod faults;

@@ -201,7 +201,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
             done(crate::suite::bench::tessellation(&cli.plugins, &args))
         }
         Commands::Generate(args) => done(generate_files(&args)),
-        Commands::Conformance(args) => done(crate::suite::conformance::run(&cli.plugins, &args)),
+        Commands::Conformance(args) => crate::suite::conformance::run(&cli.plugins, &args),
         Commands::Effects(args) => done(crate::suite::effects::run(&cli.plugins, &args)),
         Commands::Stability(args) => done(crate::suite::stability::run(&cli.plugins, &args)),
         Commands::Compare(args) => compare_runs(&args),

@@ -74,15 +74,17 @@ repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
 figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;height:auto}\
 .bad{color:#a00}";
 
-/// Writes `report.html` into `run_dir`; returns its path.
-pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Result<PathBuf> {
+/// The page's head, title and the run's facts: state, times, host, command, machine, host
+/// cost and the plugins.
+fn head(info: &RunInfo, title: &str) -> String {
     let mut h = String::new();
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-         <title>vgpu-bench run {id}</title><style>{STYLE}</style></head><body>\n\
-         <h1>vgpu-bench run {id}</h1>\n",
-        id = esc(&info.run_id)
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
+         <title>{title}</title><style>{STYLE}</style></head><body>\n\
+         <h1>{title}</h1>\n",
+        title = esc(title)
     );
     let m = &info.machine;
     h += &pairs_html(&[
@@ -138,6 +140,116 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         );
     }
     h += "</table>\n";
+    h
+}
+
+/// A report page built section by section: the run's facts first, then whatever the suite
+/// adds; [`Page::write`] makes it `report.html`.
+pub struct Page {
+    h: String,
+}
+
+impl Page {
+    /// A page titled `title` that starts with the run's facts.
+    pub fn new(info: &RunInfo, title: &str) -> Page {
+        Page {
+            h: head(info, title),
+        }
+    }
+
+    /// A section heading.
+    pub fn heading(&mut self, title: &str) -> &mut Page {
+        let _ = writeln!(self.h, "<h2>{}</h2>", esc(title));
+        self
+    }
+
+    /// A paragraph of text.
+    pub fn text(&mut self, text: &str) -> &mut Page {
+        let _ = writeln!(self.h, "<p>{}</p>", esc(text));
+        self
+    }
+
+    /// Lines of text, one per line.
+    pub fn lines(&mut self, lines: &[String]) -> &mut Page {
+        if !lines.is_empty() {
+            self.h += "<p>";
+            for l in lines {
+                let _ = write!(self.h, "{}<br>", esc(l));
+            }
+            self.h += "</p>\n";
+        }
+        self
+    }
+
+    /// A table.
+    pub fn table(&mut self, t: &comfy_table::Table) -> &mut Page {
+        self.h += &table_html(t);
+        self
+    }
+
+    /// A table folded under a summary line.
+    pub fn folded_table(&mut self, summary: &str, t: &comfy_table::Table) -> &mut Page {
+        let _ = writeln!(self.h, "<details><summary>{}</summary>", esc(summary));
+        self.h += &table_html(t);
+        self.h += "</details>\n";
+        self
+    }
+
+    /// Every SVG plot under `run_dir/plots`, inline, under a "Plots" heading.
+    pub fn plots(&mut self, run_dir: &Path) -> &mut Page {
+        self.h += &plots_html(run_dir);
+        self
+    }
+
+    /// A PNG, embedded, with its caption; `wide` for a reference | diff | output strip.
+    pub fn figure(&mut self, png: &Path, caption: &str, wide: bool) -> &mut Page {
+        if let Some(uri) = png_data_uri(png) {
+            let _ = writeln!(
+                self.h,
+                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{c}\"><figcaption>{c}</figcaption></figure>",
+                class = if wide { "diff" } else { "out" },
+                c = esc(caption)
+            );
+        }
+        self
+    }
+
+    /// Writes the page as `run_dir/report.html`; returns its path.
+    pub fn write(&mut self, run_dir: &Path) -> std::io::Result<PathBuf> {
+        self.h += "</body></html>\n";
+        let path = run_dir.join("report.html");
+        std::fs::write(&path, &self.h)?;
+        Ok(path)
+    }
+}
+
+/// The plots under `run_dir/plots`, inline (empty when there are none).
+fn plots_html(run_dir: &Path) -> String {
+    let mut h = String::new();
+    let mut plots: Vec<PathBuf> = std::fs::read_dir(run_dir.join("plots"))
+        .map(|d| {
+            d.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+                .collect()
+        })
+        .unwrap_or_default();
+    plots.sort();
+    if !plots.is_empty() {
+        h += "<h2>Plots</h2>\n";
+        for p in plots {
+            if let Ok(svg) = std::fs::read_to_string(&p) {
+                // The plots are the host's own SVG; the XML declaration is not allowed inline.
+                let body = svg.find("<svg").map(|i| &svg[i..]).unwrap_or("");
+                let _ = writeln!(h, "<div class=\"plot\">{body}</div>");
+            }
+        }
+    }
+    h
+}
+
+/// Writes `report.html` into `run_dir`; returns its path.
+pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Result<PathBuf> {
+    let mut h = head(info, &format!("vgpu-bench run {}", info.run_id));
     h += "<p>";
     for line in crate::report::terminal::status_counts(rows) {
         let _ = write!(h, "{}<br>", esc(&line));
@@ -200,24 +312,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         h += "</table></details>\n";
     }
 
-    let mut plots: Vec<PathBuf> = std::fs::read_dir(run_dir.join("plots"))
-        .map(|d| {
-            d.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "svg"))
-                .collect()
-        })
-        .unwrap_or_default();
-    plots.sort();
-    if !plots.is_empty() {
-        h += "<h2>Plots</h2>\n";
-        for p in plots {
-            if let Ok(svg) = std::fs::read_to_string(&p) {
-                // The plots are the host's own SVG; the XML declaration is not allowed inline.
-                let body = svg.find("<svg").map(|i| &svg[i..]).unwrap_or("");
-                let _ = writeln!(h, "<div class=\"plot\">{body}</div>");
-            }
-        }
-    }
+    h += &plots_html(run_dir);
 
     let images: Vec<&Row> = rows
         .iter()

@@ -416,12 +416,23 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         ]);
     }
     crate::outln!("{t}");
-    crate::outln!(
+    let how = format!(
         "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
-        args.shapes,
-        args.rounds
+        args.shapes, args.rounds
     );
-    finish_run_info(info, &run_dir)?;
-    crate::outln!("results: {}", run_dir.display());
+    crate::outln!("{how}");
+    let info = finish_run_info(info, &run_dir)?;
+    let report =
+        crate::report::html::Page::new(&info, &format!("vgpu-bench effects {}", info.run_id))
+            .heading("What each effect costs")
+            .table(&t)
+            .text(&how)
+            .lines(&crate::report::terminal::status_counts(&rows))
+            .write(&run_dir)?;
+    crate::outln!(
+        "results: {} (report: {})",
+        run_dir.display(),
+        report.display()
+    );
     Ok(())
 }

@@ -159,11 +159,11 @@ pub(crate) fn tool_run_info(
 }
 
 /// Marks a run complete in its `run.json`.
-pub(crate) fn finish_run_info(mut info: RunInfo, run_dir: &Path) -> Result<()> {
+pub(crate) fn finish_run_info(mut info: RunInfo, run_dir: &Path) -> Result<RunInfo> {
     info.state = "complete".into();
     info.finished = Some(chrono::Utc::now().to_rfc3339());
     info.write(run_dir)?;
-    Ok(())
+    Ok(info)
 }
 
 /// The knob values as text.

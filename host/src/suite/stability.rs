@@ -469,14 +469,28 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     for b in &breakdowns {
         crate::outln!("{b}");
     }
-    crate::outln!(
+    let rule = format!(
         "stable: at most {}% of pixels visibly off the reference (a channel off by more than {} of 255, at full and half resolution, unmatched one pixel away); tessellations conserve each fill's exact area within perimeter x (tolerance + 4 ulps); metamorphic: within {}% and {}% of the untransformed rendering",
         st::STABLE_PIXELS * 100.0,
         crate::analyze::image::LARGE_DIFF,
         st::META_MAE * 100.0,
         st::META_PIXELS * 100.0
     );
-    finish_run_info(info, &run_dir)?;
-    crate::outln!("results: {}", run_dir.display());
+    crate::outln!("{rule}");
+    let info = finish_run_info(info, &run_dir)?;
+    let report =
+        crate::report::html::Page::new(&info, &format!("vgpu-bench stability {}", info.run_id))
+            .heading("Verdicts per case")
+            .table(&t)
+            .text(&rule)
+            .heading("Metamorphic breakdown")
+            .lines(&breakdowns)
+            .lines(&crate::report::terminal::status_counts(&rows))
+            .write(&run_dir)?;
+    crate::outln!(
+        "results: {} (report: {})",
+        run_dir.display(),
+        report.display()
+    );
     Ok(())
 }

@@ -5,24 +5,19 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
-use anyhow::{bail, Result};
-use clap::Args;
 use serde::Serialize;
-use vgpu_plugin_api::{InitOptions, Property};
-
-use crate::report::create_run_dir;
-use crate::run::plan::{self, PlanOptions};
-use crate::run::protocol::SampleCounts;
-use crate::run::runner::RunOptions;
-use crate::scene::SceneOptions;
-use crate::suite::options::*;
-use crate::suite::{finish_run_info, run_tool_jobs_on, tool_run_info};
 
 use crate::analyze::image::{compare, ImageDiff, Rgba};
 use crate::measure::Row;
 use crate::run::plan::SceneEntry;
+use crate::scene::SceneOptions;
+
+mod command;
+pub mod gate;
+
+pub use command::{run, ConformanceArgs};
+pub use gate::Filter;
 
 /// The tolerant rule: mean absolute error at most this share of full scale ...
 pub const TOLERANT_MAE: f64 = 0.01;
@@ -56,16 +51,15 @@ pub struct TestCase {
     pub png: PathBuf,
 }
 
-/// Every test with a reference image under `<corpus>/tests`, sorted; `filter` keeps names
-/// containing it.
-pub fn collect(corpus: &Path, filter: Option<&str>) -> Vec<TestCase> {
+/// Every test with a reference image under `<corpus>/tests` that the filters select, sorted.
+pub fn collect(corpus: &Path, filters: &[Filter]) -> Vec<TestCase> {
     let root = corpus.join("tests");
     let files = crate::run::plan::scene_files(std::slice::from_ref(&root));
     files
         .into_iter()
         .filter_map(|(name, svg)| {
             let png = svg.with_extension("png");
-            if !png.is_file() || filter.is_some_and(|f| !name.contains(f)) {
+            if !png.is_file() || !gate::selected(filters, &name) {
                 return None;
             }
             let category = name.split('/').next().unwrap_or("").to_string();
@@ -121,6 +115,40 @@ impl Verdict {
         Verdict::Unsupported,
         Verdict::Error,
     ];
+
+    /// Its name in `conformance.csv` and baseline files.
+    pub fn key(self) -> &'static str {
+        match self {
+            Verdict::Strict => "strict",
+            Verdict::Tolerant => "tolerant",
+            Verdict::Failed => "failed",
+            Verdict::Crashed => "crashed",
+            Verdict::TimedOut => "timed_out",
+            Verdict::Unsupported => "unsupported",
+            Verdict::Error => "error",
+        }
+    }
+
+    /// The verdict named `key`.
+    pub fn from_key(key: &str) -> Option<Verdict> {
+        Verdict::ALL.into_iter().find(|v| v.key() == key)
+    }
+
+    /// Whether the test passed (strict or tolerant).
+    pub fn passed(self) -> bool {
+        matches!(self, Verdict::Strict | Verdict::Tolerant)
+    }
+
+    /// How bad it is for a gate: 0 passed (strict or tolerant), 1 did not pass (failed or
+    /// unsupported), 2 broke (crashed, timed out, error). A higher rank than the baseline's is
+    /// a regression.
+    pub fn rank(self) -> u8 {
+        match self {
+            Verdict::Strict | Verdict::Tolerant => 0,
+            Verdict::Failed | Verdict::Unsupported => 1,
+            Verdict::Crashed | Verdict::TimedOut | Verdict::Error => 2,
+        }
+    }
 
     /// Column name.
     pub fn name(self) -> &'static str {
@@ -313,225 +341,4 @@ mod tests {
             "mean error past 1%"
         );
     }
-}
-
-/// `host conformance`.
-#[derive(Debug, Args)]
-pub struct ConformanceArgs {
-    /// Renderer to judge, by name or path (repeatable).
-    #[arg(short, long = "plugin", value_name = "NAME", required = true)]
-    pub plugins: Vec<String>,
-    /// The suite: a folder with `tests/<category>/**/name.svg` + `name.png`, `fonts/` and
-    /// `resources/` (the resvg test suite's layout).
-    #[arg(long)]
-    pub corpus: PathBuf,
-    /// Only tests whose path contains this text (e.g. `shapes/rect`).
-    #[arg(long)]
-    pub filter: Option<String>,
-    /// Set a knob on every renderer that has it (repeatable).
-    #[arg(long = "knob", value_name = "NAME=VALUE", value_parser = parse_knob)]
-    pub knobs: Vec<(String, String)>,
-    /// Time limit of one test in seconds.
-    #[arg(long, default_value_t = 30)]
-    pub timeout: u64,
-    /// Folder the results folder is created in.
-    #[arg(long, default_value = "results")]
-    pub out: PathBuf,
-    /// Skip the in-process resvg baseline (run when the resvg plugin is judged).
-    #[arg(long)]
-    pub no_direct: bool,
-    /// Jobs at once, one worker each (nothing here is timed). Default: the core count.
-    #[arg(long, default_value_t = default_jobs())]
-    pub jobs: std::num::NonZeroUsize,
-}
-
-/// Runs `host conformance`: every test of the corpus on each renderer, judged against its
-/// reference image, with the direct resvg check beside.
-pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<()> {
-    use crate::suite::conformance::{self as conf, Verdict};
-    if !args.corpus.join("tests").is_dir() {
-        bail!(
-            "{} has no tests/ folder (expected the resvg test suite's layout)",
-            args.corpus.display()
-        );
-    }
-    let reg = plugin_args.registry(&args.plugins);
-    let renderers = reg.select(&args.plugins, crate::load::Role::Renderer)?;
-    let cases = conf::collect(&args.corpus, args.filter.as_deref());
-    if cases.is_empty() {
-        bail!(
-            "no tests with reference images in {}",
-            args.corpus.join("tests").display()
-        );
-    }
-    let options = conf::scene_options(&args.corpus);
-    crate::errln!("host: {} tests; loading scenes", cases.len());
-    let scenes = conf::scenes(&cases, &options);
-    plan::check_knob_names(&renderers, &args.knobs)?;
-    let jobs = plan::plan_render(
-        &renderers,
-        &scenes,
-        &PlanOptions {
-            size: 300,
-            knobs: args.knobs.clone(),
-        },
-    )?;
-    let (run_id, run_dir) = create_run_dir(&args.out)?;
-    let info = tool_run_info(
-        run_id,
-        serde_json::json!({ "corpus": args.corpus, "filter": args.filter, "plugins": args.plugins }),
-        &renderers,
-        &args.knobs,
-    );
-    info.write(&run_dir)?;
-    let mut properties: Vec<Property> = conf::resvg_families()
-        .into_iter()
-        .map(|(g, f)| Property::new(format!("font_family.{g}"), f))
-        .collect();
-    properties.shrink_to_fit();
-    // The cold frame is the image judged: nothing is timed, nothing rendered twice.
-    let samples = SampleCounts {
-        dry: 0,
-        warmup: 0,
-        wet: 0,
-        readback: 1,
-        budget_ms: 0,
-        target_ci: 0.0,
-    };
-    let run_options = RunOptions {
-        timeout: Duration::from_secs(args.timeout.max(1)),
-        init: InitOptions {
-            font_dirs: vec![args
-                .corpus
-                .join("fonts")
-                .to_string_lossy()
-                .into_owned()
-                .into()]
-            .into(),
-            system_fonts: false,
-            properties: properties.into(),
-        },
-        save_images: true,
-        scene_options: options.clone(),
-        memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
-        sandbox: crate::run::plan::sandbox_for(&scenes, &options),
-        ..RunOptions::new(run_dir.clone(), samples)
-    };
-    let names: Vec<String> = renderers
-        .iter()
-        .filter_map(|p| p.renderer.as_ref().map(|r| r.name.to_string()))
-        .collect();
-    // resvg called directly, beside the plugin's jobs (nothing here is timed).
-    let want_direct = names.iter().any(|n| n == "resvg") && !args.no_direct;
-    let (rows, direct) = std::thread::scope(|scope| {
-        let direct = want_direct.then(|| scope.spawn(|| conf::direct_resvg(&cases, &args.corpus)));
-        let rows = run_tool_jobs_on(&renderers, &scenes, &jobs, run_options, args.jobs.get());
-        (
-            rows,
-            direct.map(|d| d.join().expect("the direct resvg check panicked")),
-        )
-    });
-    let rows = rows?;
-    let pairs: Vec<(&crate::measure::Row, &plan::Job)> = rows.iter().zip(jobs.iter()).collect();
-    let outcomes: Vec<conf::Outcome> = crate::analyze::par_map(&pairs, |(row, job)| {
-        conf::outcome(row, &cases[job.scene], &run_dir)
-    });
-    let mut w = csv::Writer::from_path(run_dir.join("conformance.csv"))?;
-    for o in &outcomes {
-        w.serialize(o)?;
-    }
-    w.flush()?;
-    let tally = conf::tally(&outcomes);
-    let mut categories: Vec<String> = cases.iter().map(|c| c.category.clone()).collect();
-    categories.sort();
-    categories.dedup();
-    let names: Vec<String> = renderers
-        .iter()
-        .filter_map(|p| p.renderer.as_ref().map(|r| r.name.to_string()))
-        .collect();
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
-    let mut header = vec![
-        "renderer".to_string(),
-        "category".to_string(),
-        "tests".to_string(),
-    ];
-    header.extend(Verdict::ALL.iter().map(|v| v.name().to_string()));
-    t.set_header(header);
-    for name in &names {
-        for cat in categories
-            .iter()
-            .chain(std::iter::once(&"total".to_string()))
-        {
-            let counts = tally
-                .get(&(name.clone(), cat.clone()))
-                .cloned()
-                .unwrap_or_default();
-            let total: usize = counts.values().sum();
-            let mut row = vec![name.clone(), cat.clone(), total.to_string()];
-            row.extend(
-                Verdict::ALL
-                    .iter()
-                    .map(|v| counts.get(v).copied().unwrap_or(0).to_string()),
-            );
-            t.add_row(row);
-        }
-    }
-    crate::outln!("{t}");
-    crate::outln!(
-        "strict: no pixel differs by more than 1 on any channel (resvg's rule); tolerant: mean error <= {}% and <= {}% of pixels differ",
-        conf::TOLERANT_MAE * 100.0,
-        conf::TOLERANT_PIXELS * 100.0
-    );
-    let cat_sizes: Vec<(String, usize)> = categories
-        .iter()
-        .map(|c| (c.clone(), cases.iter().filter(|x| &x.category == c).count()))
-        .collect();
-    let bars: Vec<(String, Vec<(usize, usize)>)> = names
-        .iter()
-        .map(|n| {
-            let counts = categories
-                .iter()
-                .map(|c| {
-                    let m = tally
-                        .get(&(n.clone(), c.clone()))
-                        .cloned()
-                        .unwrap_or_default();
-                    (
-                        m.get(&Verdict::Strict).copied().unwrap_or(0),
-                        m.get(&Verdict::Tolerant).copied().unwrap_or(0),
-                    )
-                })
-                .collect();
-            (n.clone(), counts)
-        })
-        .collect();
-    std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::report::plot::conformance_chart(
-        &run_dir.join("plots/conformance.svg"),
-        &cat_sizes,
-        &bars,
-    )
-    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-    if let Some(direct) = direct {
-        let direct_pass = direct.iter().filter(|p| **p).count();
-        let plugin_pass = outcomes
-            .iter()
-            .filter(|o| o.plugin == "resvg" && o.verdict == Verdict::Strict)
-            .count();
-        crate::outln!(
-            "resvg strict passes: plugin through the host {plugin_pass}, resvg called directly {direct_pass} (of {}): {}",
-            cases.len(),
-            if plugin_pass == direct_pass { "the host changes nothing" } else { "MISMATCH" }
-        );
-        let mut w = csv::Writer::from_path(run_dir.join("conformance-direct.csv"))?;
-        w.write_record(["test", "direct_strict_pass"])?;
-        for (c, p) in cases.iter().zip(&direct) {
-            w.write_record([c.name.as_str(), if *p { "true" } else { "false" }])?;
-        }
-        w.flush()?;
-    }
-    finish_run_info(info, &run_dir)?;
-    crate::outln!("results: {}", run_dir.display());
-    Ok(())
 }
