@@ -140,8 +140,36 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
         stdout.contains("1 slower, 0 faster, 1 unchanged; 1 broke, 0 fixed, 1 less accurate"),
         "{stdout}"
     );
+    // The CSV has every timing, the status that broke and the accuracy pair, by kind.
     let mut r = csv::Reader::from_path(&csv).unwrap();
-    assert_eq!(r.records().count(), 2);
+    assert_eq!(
+        r.headers().unwrap().iter().collect::<Vec<_>>(),
+        [
+            "job",
+            "kind",
+            "metric",
+            "old",
+            "new",
+            "unit",
+            "ratio",
+            "ratio_ci_low",
+            "ratio_ci_high",
+            "verdict"
+        ]
+    );
+    let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    let of =
+        |kind: &str| -> Vec<&csv::StringRecord> { recs.iter().filter(|r| &r[1] == kind).collect() };
+    assert_eq!(of("timing").len(), 2, "{recs:?}");
+    let status = of("status");
+    assert_eq!(status.len(), 1, "{recs:?}");
+    assert_eq!(
+        (&status[0][3], &status[0][4], &status[0][9]),
+        ("ok", "crashed: SIGSEGV", "broke")
+    );
+    let accuracy = of("accuracy");
+    assert_eq!(accuracy.len(), 1, "{recs:?}");
+    assert_eq!((&accuracy[0][5], &accuracy[0][9]), ("pct", "less accurate"));
 
     // The other way round it is a speedup and a fix: nothing got worse.
     let (code, stdout) = compare(&worse, &run, &[]);

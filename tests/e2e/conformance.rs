@@ -108,11 +108,7 @@ fn a_baseline_gates_the_build_and_names_the_test_that_regressed() {
     assert!(t.contains("1 regressions"), "{t}");
     // The failure is listed, and its reference | diff | output strip written and reported.
     assert!(t.contains("failing tests, worst first (1 of 1)"), "{t}");
-    let mut runs: Vec<_> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    runs.sort();
+    let runs = crate::support::run_dirs(&out);
     let last = runs.last().unwrap();
     let gate_csv = std::fs::read_to_string(last.join("gate.csv")).unwrap();
     assert_eq!(

@@ -185,10 +185,7 @@ fn sigkill_mid_run_then_resume_gives_each_job_exactly_once() {
     let deadline = Instant::now() + Duration::from_secs(60);
     let dir = loop {
         assert!(Instant::now() < deadline, "no row appeared");
-        let found = std::fs::read_dir(out.path())
-            .ok()
-            .and_then(|mut d| d.next())
-            .map(|e| e.unwrap().path());
+        let found = crate::support::run_dirs(out.path()).into_iter().next();
         if let Some(d) = found {
             let n = std::fs::read_to_string(d.join("measurements.jsonl"))
                 .map(|t| t.lines().count())
@@ -479,7 +476,7 @@ fn hostile_plugin_files_are_refused_and_duplicate_names_are_ambiguous() {
     );
 
     let run = host(&["run", "--plugin", "faulty", "--frames", "1"], Some(p));
-    assert_eq!(run.code(), Some(1));
+    assert_eq!(run.code(), Some(2), "an ambiguous name is a usage error");
     let err = run.stderr();
     assert!(
         err.contains("plugin name `faulty` is ambiguous")

@@ -149,8 +149,14 @@ fn exit_codes_say_how_a_command_ended() {
     let r = host(&["run", "--no-such-flag"], None);
     assert_eq!(r.code(), Some(2), "{}", r.stderr());
     assert!(r.stderr().contains("--no-such-flag"), "{}", r.stderr());
-    // An error that stops a command: 1, one line after `host:`.
+    // So are names of things that do not exist: 2, one line after `host:`.
     let r = host(&["scenes", "--assets", "/no/such/folder"], None);
+    assert_eq!(r.code(), Some(2), "{}", r.stderr());
+    assert!(r.stderr().starts_with("host: "), "{}", r.stderr());
+    // An error that stops a command: 1, one line after `host:`.
+    let empty = tempfile::tempdir().unwrap();
+    let dir = empty.path().to_str().unwrap();
+    let r = host(&["compare", dir, dir], None);
     assert_eq!(r.code(), Some(1), "{}", r.stderr());
     assert!(r.stderr().starts_with("host: "), "{}", r.stderr());
 }

@@ -20,6 +20,7 @@ mod report;
 mod run;
 mod sampling;
 mod sandbox;
+mod scripting;
 mod stability;
 mod system;
 mod tessellation;

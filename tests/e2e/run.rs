@@ -1,5 +1,7 @@
 //! `host run`: the renderer suite, its files, and bad input.
 
+use std::path::Path;
+
 use crate::support::{host, only_run_dir, plugin_file, rows, scene_dir};
 
 #[test]
@@ -135,7 +137,7 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
 #[test]
 fn unknown_plugin_names_the_known_ones() {
     let run = host(&["run", "--plugin", "nope", "--frames", "1"], None);
-    assert_eq!(run.code(), Some(1));
+    assert_eq!(run.code(), Some(2), "a usage error");
     // System-package renderers (cairo, ...) join the list where they are built.
     let err = run.stderr();
     let known = err
@@ -166,7 +168,7 @@ fn bad_knob_value_is_refused_before_running() {
         &["run", "--plugin", "resvg", "--knob", "anti_alias=maybe"],
         None,
     );
-    assert_eq!(run.code(), Some(1));
+    assert_eq!(run.code(), Some(2), "a usage error");
     assert!(
         run.stderr()
             .contains("knob `anti_alias` of `resvg`: `maybe` is not on/off"),
@@ -295,9 +297,15 @@ fn a_closed_pipe_ends_the_output_not_the_command() {
     );
     assert!(status.success(), "{status:?}: {stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    // A run whose reader went away still finishes its folder and report.
+    // `host run | head -1`: off a terminal each finished job is one line on stdout; the
+    // reader leaves after the first, so the run stops as at Ctrl-C, quietly (exit 0, as
+    // ripgrep), its folder `interrupted`, and `--resume` finishes it.
     let out = tempfile::tempdir().unwrap();
-    let scenes = crate::support::scene_dir(&[], &[("sq.svg", crate::support::SQUARE.as_bytes())]);
+    let square = crate::support::SQUARE.as_bytes();
+    let scenes = crate::support::scene_dir(
+        &[],
+        &[("a.svg", square), ("b.svg", square), ("c.svg", square)],
+    );
     let (status, stderr) = host_into_closed_pipe(
         &[
             "run",
@@ -314,12 +322,46 @@ fn a_closed_pipe_ends_the_output_not_the_command() {
             "--out",
             out.path().to_str().unwrap(),
         ],
-        true,
+        false,
     );
     assert!(status.success(), "{status:?}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(
+        stderr.contains("run stopped: its output was closed; finish it with: host run --resume"),
+        "{stderr}"
+    );
     let dir = only_run_dir(out.path());
-    let info: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("run.json")).unwrap()).unwrap();
-    assert_eq!(info["state"], "complete");
+    let state = |dir: &Path| -> serde_json::Value {
+        serde_json::from_str::<serde_json::Value>(
+            &std::fs::read_to_string(dir.join("run.json")).unwrap(),
+        )
+        .unwrap()["state"]
+            .clone()
+    };
+    assert_eq!(state(&dir), "interrupted");
+    let before = crate::support::rows(&dir).len();
+    assert!(
+        before < 3,
+        "{before} rows: the run went on after its reader left"
+    );
+    // Resumed by the results folder's `latest` link.
+    let run = host(
+        &[
+            "run",
+            "--out",
+            out.path().to_str().unwrap(),
+            "--resume",
+            "latest",
+        ],
+        None,
+    );
+    run.ok();
+    assert_eq!(state(&dir), "complete");
+    let mut scenes: Vec<String> = crate::support::rows(&dir)
+        .iter()
+        .map(|r| r["scene"].as_str().unwrap().to_string())
+        .collect();
+    scenes.sort();
+    assert_eq!(scenes, ["a.svg", "b.svg", "c.svg"], "every job once");
     assert!(dir.join("report.html").exists());
 }

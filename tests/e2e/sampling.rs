@@ -94,12 +94,14 @@ fn a_busy_machine_flags_its_rows_noisy_and_compare_does_not_judge_them() {
         None,
     );
     let mut r = csv::Reader::from_path(&csv).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let (job, kind, verdict) = (col("job"), col("kind"), col("verdict"));
     let verdicts: Vec<(String, String)> = r
         .records()
-        .map(|x| {
-            let x = x.unwrap();
-            (x[0].to_string(), x[7].to_string())
-        })
+        .map(|x| x.unwrap())
+        .filter(|x| &x[kind] == "timing")
+        .map(|x| (x[job].to_string(), x[verdict].to_string()))
         .collect();
     for r in &noisy {
         let scene = r["scene"].as_str().unwrap();

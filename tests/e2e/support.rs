@@ -157,13 +157,9 @@ pub fn host_with(args: &[&str], plugin_path: Option<&Path>, env: &[(&str, &str)]
     }
 }
 
-/// The single run folder created under `out`.
+/// The single run folder created under `out` (not the `latest` link to it).
 pub fn only_run_dir(out: &Path) -> PathBuf {
-    let dirs: Vec<PathBuf> = std::fs::read_dir(out)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.is_dir())
-        .collect();
+    let dirs = run_dirs(out);
     assert_eq!(
         dirs.len(),
         1,
@@ -171,6 +167,20 @@ pub fn only_run_dir(out: &Path) -> PathBuf {
         out.display()
     );
     dirs[0].clone()
+}
+
+/// The run folders under `out`, oldest first (folders only: not the `latest` link).
+pub fn run_dirs(out: &Path) -> Vec<PathBuf> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out)
+        .map(|d| {
+            d.map(|e| e.unwrap())
+                .filter(|e| e.file_type().unwrap().is_dir())
+                .map(|e| e.path())
+                .collect()
+        })
+        .unwrap_or_default();
+    dirs.sort();
+    dirs
 }
 
 /// Every line of `measurements.jsonl`, parsed.

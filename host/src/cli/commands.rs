@@ -20,11 +20,11 @@ pub(crate) fn parse_fraction(s: &str) -> Result<f64, String> {
 }
 
 pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> {
-    let (old_rows, old_info) = crate::report::compare::read_run(&args.old)?;
-    let (new_rows, new_info) = crate::report::compare::read_run(&args.new)?;
-    for c in crate::report::compare::caveats(&old_info, &new_info) {
-        crate::errln!("host: warning: {c}");
-    }
+    let old = crate::report::resolve_run(&args.old, &args.results)?;
+    let new = crate::report::resolve_run(&args.new, &args.results)?;
+    let (old_rows, old_info) = crate::report::compare::read_run(&old)?;
+    let (new_rows, new_info) = crate::report::compare::read_run(&new)?;
+    let caveats = crate::report::compare::caveats(&old_info, &new_info);
     let th = crate::report::compare::Thresholds {
         time: args.threshold,
         accuracy_pct: args.accuracy_threshold,
@@ -32,9 +32,17 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
         judge_noisy: args.judge_noisy,
     };
     let c = crate::report::compare::compare(&old_rows, &new_rows, th);
-    crate::out!("{}", crate::report::compare::render(&c, th, args.all));
+    if args.json {
+        let doc = crate::report::compare::to_json(&c, th, &old, &new, &caveats);
+        crate::outln!("{}", serde_json::to_string_pretty(&doc)?);
+    } else {
+        for c in &caveats {
+            crate::errln!("host: warning: {c}");
+        }
+        crate::out!("{}", crate::report::compare::render(&c, th, args.all));
+    }
     if let Some(path) = &args.csv {
-        crate::report::compare::write_csv(path, &c)
+        crate::report::compare::write_csv(path, &c, th)
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
     Ok(if c.regressed() {
@@ -71,8 +79,83 @@ pub(crate) fn generate_files(args: &GenerateArgs) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
+/// A knob as `host list --json` writes it.
+fn knob_json(k: &vgpu_plugin_api::KnobSpec) -> serde_json::Value {
+    serde_json::json!({
+        "name": k.name.as_str(),
+        "default": crate::suite::standard::knob_default_text(&k.kind),
+        "values": knob_range(&k.kind),
+        "doc": k.doc.as_str(),
+    })
+}
+
+/// `host list --json`: every plugin found, every file refused, the system renderers not built.
+fn list_json(reg: &crate::load::Registry) -> serde_json::Value {
+    use serde_json::json;
+    let mut plugins = Vec::new();
+    for p in &reg.plugins {
+        let file = p.path.display().to_string();
+        if let Some(r) = &p.renderer {
+            plugins.push(json!({
+                "name": r.name.as_str(),
+                "role": "renderer",
+                "kind": r.kind.name(),
+                "input": r.input.name(),
+                "version": r.version.as_str(),
+                "file": file,
+                "features": r.features.names(),
+                "knobs": r.knobs.iter().map(knob_json).collect::<Vec<_>>(),
+            }));
+        }
+        if let Some(t) = &p.tessellator {
+            plugins.push(json!({
+                "name": t.name.as_str(),
+                "role": "tessellator",
+                "kind": "cpu",
+                "input": "scene",
+                "version": t.version.as_str(),
+                "file": file,
+                "fill": t.fill,
+                "stroke": t.stroke,
+                "knobs": t.knobs.iter().map(knob_json).collect::<Vec<_>>(),
+            }));
+        }
+        if let Some(m) = &p.monitor {
+            plugins.push(json!({
+                "name": m.name.as_str(),
+                "role": "monitor",
+                "version": m.version.as_str(),
+                "file": file,
+                "channels": m.channels.iter().map(|c| c.as_str()).collect::<Vec<_>>(),
+                "default_hz": m.default_hz,
+            }));
+        }
+    }
+    let refused: Vec<_> = reg
+        .refused
+        .iter()
+        .map(|r| json!({ "file": r.path, "error": r.error.to_string() }))
+        .collect();
+    let not_built: Vec<_> = crate::load::discover::system_plugins()
+        .into_iter()
+        .filter(|p| !p.built)
+        .map(|p| json!({ "name": p.name, "apt": p.apt.split_whitespace().collect::<Vec<_>>() }))
+        .collect();
+    json!({
+        "schema": "vgpu-bench/list",
+        "schema_version": crate::report::SCHEMA_VERSION,
+        "plugins": plugins,
+        "refused": refused,
+        "not_built": not_built,
+    })
+}
+
+pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs, verbose: bool) -> Result<()> {
     let reg = plugin_args.registry(&[]);
+    if args.json {
+        crate::outln!("{}", serde_json::to_string_pretty(&list_json(&reg))?);
+        return Ok(());
+    }
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
     t.set_header(["name", "role", "kind", "input", "version", "file"]);
@@ -114,7 +197,7 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs) -> Result<()> {
     } else {
         crate::outln!("{t}");
     }
-    if args.verbose {
+    if verbose {
         for p in &reg.plugins {
             if let Some(r) = &p.renderer {
                 crate::outln!("\n{} features: {}", r.name, r.features);
@@ -200,9 +283,44 @@ pub(crate) fn knob_range(kind: &vgpu_plugin_api::KnobKind) -> String {
     }
 }
 
+/// `host scenes --json`.
+fn scenes_json(entries: &[plan::SceneEntry]) -> serde_json::Value {
+    use serde_json::json;
+    let scenes: Vec<_> = entries
+        .iter()
+        .map(|e| match &e.loaded {
+            Ok(s) => json!({
+                "name": e.name,
+                "path": e.path,
+                "status": "ok",
+                "width": s.scene.width,
+                "height": s.scene.height,
+                "paths": s.scene.paths.len(),
+                "commands": s.scene.commands.len(),
+                "features": s.scene.features.names(),
+            }),
+            Err(err) => json!({
+                "name": e.name,
+                "path": e.path,
+                "status": "error",
+                "error": err.to_string(),
+            }),
+        })
+        .collect();
+    json!({
+        "schema": "vgpu-bench/scenes",
+        "schema_version": crate::report::SCHEMA_VERSION,
+        "scenes": scenes,
+    })
+}
+
 pub(crate) fn scenes(args: &ScenesArgs) -> Result<()> {
     let files = plan::scene_files(&args.scenes.roots()?);
     let entries = plan::load_scenes(&files, &args.scenes.options());
+    if args.json {
+        crate::outln!("{}", serde_json::to_string_pretty(&scenes_json(&entries))?);
+        return Ok(());
+    }
     let mut t = comfy_table::Table::new();
     t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
     let mut header = vec!["scene", "size", "paths", "commands", "status"];

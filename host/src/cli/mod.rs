@@ -27,6 +27,13 @@ pub struct Cli {
     /// Where plugins are looked for.
     #[command(flatten)]
     pub plugins: PluginArgs,
+    /// No progress (no bar, no per-job lines) and no notes on stderr: results and errors only.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// More: the per-job lines on a terminal too, with full statuses (`host list -v`: each
+    /// renderer's features and knobs).
+    #[arg(short, long, global = true)]
+    pub verbose: bool,
     /// What to do.
     #[command(subcommand)]
     pub command: Commands,
@@ -75,7 +82,7 @@ pub struct CheckPluginArgs {
     /// The plugin file (`.so`).
     pub path: PathBuf,
     /// Per-scene time limit in seconds.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, value_parser = parse_seconds)]
     pub timeout: u64,
 }
 
@@ -89,16 +96,16 @@ pub struct ReportArgs {
 /// `host compare`.
 #[derive(Debug, Args)]
 pub struct CompareArgs {
-    /// The baseline run folder.
+    /// The baseline run: a folder, or a run's name in `--results` (`latest`, a `--name`).
     pub old: PathBuf,
-    /// The run folder to judge against it.
+    /// The run folder to judge against it (a folder, or a run's name in `--results`).
     pub new: PathBuf,
     /// Relative change of a median that counts: `5%` or `0.05`.
     #[arg(long, default_value = "5%", value_parser = parse_fraction)]
     pub threshold: f64,
     /// Increase of the mean error vs the reference that counts, in percentage points of full
     /// scale.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = parse_positive)]
     pub accuracy_threshold: f64,
     /// Show every compared timing, not only the changed ones.
     #[arg(long)]
@@ -107,7 +114,15 @@ pub struct CompareArgs {
     /// called slower or faster).
     #[arg(long)]
     pub judge_noisy: bool,
-    /// Also write every compared timing to this CSV file.
+    /// Print one JSON document instead of the text (see the README's "Machine-readable
+    /// output").
+    #[arg(long)]
+    pub json: bool,
+    /// Where run names (`latest`, a `--name`) are looked up when OLD or NEW is not a folder.
+    #[arg(long, default_value = "results", value_name = "DIR")]
+    pub results: PathBuf,
+    /// Also write the comparison to this CSV file: every timing, status change, accuracy
+    /// pair and one-sided job.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
 }
@@ -115,9 +130,10 @@ pub struct CompareArgs {
 /// `host list`.
 #[derive(Debug, Args)]
 pub struct ListArgs {
-    /// Also show each plugin's features and knobs.
-    #[arg(short, long)]
-    pub verbose: bool,
+    /// Print one JSON document instead of the table (see the README's "Machine-readable
+    /// output").
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `host scenes`.
@@ -129,6 +145,10 @@ pub struct ScenesArgs {
     /// Show each scene's features.
     #[arg(long)]
     pub features: bool,
+    /// Print one JSON document instead of the table (see the README's "Machine-readable
+    /// output").
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `host generate`.
@@ -138,7 +158,7 @@ pub struct GenerateArgs {
     #[arg(long, value_enum)]
     pub kind: Primitive,
     /// How many primitives (repeatable or comma-separated: one file per count).
-    #[arg(long = "count", value_delimiter = ',', required = true)]
+    #[arg(long = "count", value_delimiter = ',', required = true, value_parser = parse_count)]
     pub counts: Vec<usize>,
     /// Seed of positions, rotations and colours.
     #[arg(long, default_value_t = 1)]
@@ -147,10 +167,10 @@ pub struct GenerateArgs {
     #[arg(long, value_enum, default_value_t = generate::Layout::Random)]
     pub layout: generate::Layout,
     /// Canvas side in pixels.
-    #[arg(long, default_value_t = 512.0)]
+    #[arg(long, default_value_t = 512.0, value_parser = parse_positive)]
     pub size: f64,
     /// Radius of each primitive in pixels.
-    #[arg(long, default_value_t = 8.0)]
+    #[arg(long, default_value_t = 8.0, value_parser = parse_positive)]
     pub scale: f64,
     /// Output file (one count) or folder (`<kind>-<count>.svg` per count).
     #[arg(short, long)]
@@ -183,13 +203,18 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
     if cli.plugins.no_sandbox {
         crate::run::sandbox::disable();
     }
+    crate::out::set_verbosity(match (cli.quiet, cli.verbose) {
+        (true, _) => 0,
+        (false, false) => 1,
+        (false, true) => 2,
+    });
     crate::run::process::child::set_randomize_layout(cli.plugins.randomize_layout);
     if !matches!(cli.command, Commands::Worker(_)) {
         crate::run::process::adopt_orphans();
     }
     let done = |r: Result<()>| r.map(|()| Outcome::Done);
     match cli.command {
-        Commands::List(args) => done(list(&cli.plugins, &args)),
+        Commands::List(args) => done(list(&cli.plugins, &args, cli.verbose)),
         Commands::Run(args) => crate::suite::standard::run(&cli.plugins, &args),
         Commands::Sweep(mut args) => {
             args.suites = vec!["sweep".into()];

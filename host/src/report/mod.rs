@@ -74,6 +74,10 @@ pub struct SceneRecord {
 /// The contents of `run.json`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RunInfo {
+    /// The version of this file's shape ([`SCHEMA_VERSION`]; 0 in runs from before it was
+    /// written).
+    #[serde(default)]
+    pub schema_version: u32,
     /// The run's id (its folder name).
     pub run_id: String,
     /// `running`, `complete` or `interrupted`.
@@ -161,24 +165,117 @@ pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
     Ok(rows)
 }
 
-/// A fresh results folder `<out>/<UTC timestamp>[-N]`.
-pub fn create_run_dir(out: &Path) -> Result<(String, PathBuf)> {
-    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
-    let stamp = chrono::Utc::now().format("%Y%m%d-%H%M%S").to_string();
-    for n in 0..1000 {
-        let id = if n == 0 {
-            stamp.clone()
-        } else {
-            format!("{stamp}-{n}")
-        };
-        let dir = out.join(&id);
-        match std::fs::create_dir(&dir) {
-            Ok(()) => return Ok((id, dir)),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(e).with_context(|| format!("cannot create {}", dir.display())),
-        }
+/// The version of every JSON document the host writes (`run.json`, `--json` output): raised
+/// when a field is renamed or removed or changes meaning; adding a field does not raise it.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// Checks a `--name` for a run folder: a plain folder name, not `latest` (the link to the
+/// newest run).
+pub fn parse_run_name(s: &str) -> std::result::Result<String, String> {
+    let ok = !s.is_empty()
+        && s.len() <= 100
+        && !s.starts_with('.')
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '+'));
+    if !ok {
+        return Err(format!(
+            "`{s}` is not a run name (letters, digits, `-`, `_`, `.`, `+`; not starting with `.`)"
+        ));
     }
-    bail!("cannot find a free run folder name in {}", out.display())
+    if s == LATEST {
+        return Err("`latest` is the link to the newest run; pick another name".into());
+    }
+    Ok(s.to_string())
+}
+
+/// The link in each results folder to its newest run.
+pub const LATEST: &str = "latest";
+
+/// A fresh results folder: `<out>/<name>` with `--name`, else `<out>/<UTC timestamp>[-N]`;
+/// `<out>/latest` then points at it.
+pub fn create_run_dir(out: &Path, name: Option<&str>) -> Result<(String, PathBuf)> {
+    std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+    let made = |id: String| -> std::io::Result<(String, PathBuf)> {
+        let dir = out.join(&id);
+        std::fs::create_dir(&dir)?;
+        Ok((id, dir))
+    };
+    let (id, dir) = match name {
+        Some(name) => made(name.to_string()).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::AlreadyExists {
+                anyhow::anyhow!(
+                    "{} exists: pick another --name, or finish it with --resume",
+                    out.join(name).display()
+                )
+            } else {
+                anyhow::Error::new(e).context(format!("cannot create {}", out.join(name).display()))
+            }
+        })?,
+        None => {
+            let stamp = chrono::Utc::now().format("%Y%m%d-%H%M%S").to_string();
+            let mut found = None;
+            for n in 0..1000 {
+                let id = if n == 0 {
+                    stamp.clone()
+                } else {
+                    format!("{stamp}-{n}")
+                };
+                match made(id) {
+                    Ok(x) => {
+                        found = Some(x);
+                        break;
+                    }
+                    Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                    Err(e) => {
+                        return Err(e).with_context(|| {
+                            format!("cannot create a run folder in {}", out.display())
+                        })
+                    }
+                }
+            }
+            found.with_context(|| {
+                format!("cannot find a free run folder name in {}", out.display())
+            })?
+        }
+    };
+    point_latest(out, &id);
+    Ok((id, dir))
+}
+
+/// Points `<out>/latest` at the run folder `id` (relative, replaced atomically). A folder
+/// that cannot hold links keeps its runs, without the link.
+pub fn point_latest(out: &Path, id: &str) {
+    let tmp = out.join(format!(".{LATEST}.{}", std::process::id()));
+    let _ = std::fs::remove_file(&tmp);
+    if std::os::unix::fs::symlink(id, &tmp).is_ok()
+        && std::fs::rename(&tmp, out.join(LATEST)).is_err()
+    {
+        let _ = std::fs::remove_file(&tmp);
+    }
+}
+
+/// A run folder named on the command line: a path to a folder with a `run.json`, or the name
+/// of a run in `results` (`latest`, a `--name`, a timestamp).
+pub fn resolve_run(arg: &Path, results: &Path) -> Result<PathBuf> {
+    if arg.join("run.json").is_file() {
+        return Ok(arg.to_path_buf());
+    }
+    let named = results.join(arg);
+    if arg.components().count() == 1 && named.join("run.json").is_file() {
+        // `latest` names the run it points at.
+        return Ok(match std::fs::read_link(&named) {
+            Ok(target) if target.is_relative() => results.join(target),
+            _ => named,
+        });
+    }
+    if arg.is_dir() {
+        bail!("{} is not a run folder (it has no run.json)", arg.display());
+    }
+    bail!(
+        "no run folder {} (nor a run named so in {})",
+        arg.display(),
+        results.display()
+    )
 }
 
 /// The host's own cost, measured beside a run's results.

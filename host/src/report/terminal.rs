@@ -54,6 +54,10 @@ pub fn sweep_table(points: &[SweepPoint]) -> comfy_table::Table {
 pub struct TerminalReporter {
     bar: indicatif::ProgressBar,
     tables: bool,
+    /// One plain line per finished job on stdout (off a terminal, or with `-v`).
+    lines: bool,
+    done: usize,
+    total: usize,
     /// With `--monitor-table`: the scene whose per-second CPU split is tabled, and the `sys`
     /// samples of each renderer's render job on it.
     cpu_table: Option<(
@@ -65,7 +69,7 @@ pub struct TerminalReporter {
 impl TerminalReporter {
     /// A reporter that draws progress only on a terminal.
     pub fn new() -> TerminalReporter {
-        let bar = if std::io::stderr().is_terminal() {
+        let bar = if std::io::stderr().is_terminal() && !crate::out::quiet() {
             let bar = indicatif::ProgressBar::new(0);
             bar.set_style(
                 indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {elapsed} {msg}")
@@ -78,6 +82,10 @@ impl TerminalReporter {
         TerminalReporter {
             bar,
             tables: true,
+            lines: !crate::out::quiet()
+                && (!std::io::stdout().is_terminal() || crate::out::verbose()),
+            done: 0,
+            total: 0,
             cpu_table: None,
         }
     }
@@ -497,12 +505,55 @@ pub fn status_counts(rows: &[Row]) -> Vec<String> {
         .collect()
 }
 
+/// A finished job as one plain line for logs: `[12/160] resvg tiger.svg render: ok, wet
+/// median 1.234 ms`.
+pub fn job_line(r: &Row, done: usize, total: usize) -> String {
+    let mut what = format!(
+        "{} {} {}",
+        r.label.plugin,
+        r.label.scene,
+        r.label.suite.as_str()
+    );
+    if let Some(s) = &r.label.setting {
+        what += &format!(" [{s}]");
+    } else if !r.label.knobs.is_empty() && r.label.suite == crate::measure::Suite::Sweep {
+        let k: Vec<String> = r
+            .label
+            .knobs
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        what += &format!(" [{}]", k.join(","));
+    }
+    let figure = match (&r.wet, &r.tessellate) {
+        (Some(w), _) => format!(", wet median {:.3} ms", w.median / 1e6),
+        (None, Some(t)) => format!(", tessellation median {:.3} ms", t.median / 1e6),
+        _ => String::new(),
+    };
+    let status = if crate::out::verbose() {
+        r.status.clone()
+    } else {
+        short(&r.status)
+    };
+    format!("[{done}/{total}] {what}: {status}{figure}")
+}
+
 impl Reporter for TerminalReporter {
     fn event(&mut self, event: &Event<'_>) {
         match event {
-            Event::RunStarted { jobs, .. } => self.bar.set_length(*jobs as u64),
+            Event::RunStarted { jobs, .. } => {
+                self.total = *jobs;
+                self.bar.set_length(*jobs as u64)
+            }
             Event::JobStarted { title, .. } => self.bar.set_message(title.clone()),
-            Event::JobFinished { .. } => self.bar.inc(1),
+            Event::JobFinished { row } => {
+                self.done += 1;
+                if self.lines {
+                    let line = job_line(row, self.done, self.total);
+                    self.bar.suspend(|| crate::outln!("{line}"));
+                }
+                self.bar.inc(1)
+            }
             Event::Monitored { row, samples } => {
                 if let Some((scene, by)) = &mut self.cpu_table {
                     if &row.label.scene == scene && row.label.suite == crate::measure::Suite::Render

@@ -168,10 +168,12 @@ pub enum PlanError {
         message: String,
     },
     /// No selected plugin has the knob.
-    #[error("no selected plugin has a knob `{name}`")]
+    #[error("no selected plugin has a knob `{name}` ({known})")]
     UnknownKnob {
         /// Knob.
         name: String,
+        /// The knobs each selected plugin has.
+        known: String,
     },
 }
 
@@ -238,10 +240,44 @@ pub fn check_knob_names(
                     .any(|t| t.knobs.iter().any(|k| k.name.as_str() == name))
         });
         if !known {
-            return Err(PlanError::UnknownKnob { name: name.clone() });
+            return Err(PlanError::UnknownKnob {
+                name: name.clone(),
+                known: known_knobs(plugins),
+            });
         }
     }
     Ok(())
+}
+
+/// The knobs each plugin has, as one line: `resvg: anti_alias; lyon: tolerance, ...`.
+fn known_knobs(plugins: &[LoadedPlugin]) -> String {
+    let mut parts = Vec::new();
+    for p in plugins {
+        let specs = p
+            .renderer
+            .iter()
+            .flat_map(|r| r.knobs.iter().map(move |k| (r.name.as_str(), k)))
+            .chain(
+                p.tessellator
+                    .iter()
+                    .flat_map(|t| t.knobs.iter().map(move |k| (t.name.as_str(), k))),
+            );
+        let mut by_name: Vec<(&str, Vec<&str>)> = Vec::new();
+        for (plugin, k) in specs {
+            match by_name.iter_mut().find(|(n, _)| *n == plugin) {
+                Some((_, v)) => v.push(k.name.as_str()),
+                None => by_name.push((plugin, vec![k.name.as_str()])),
+            }
+        }
+        for (plugin, names) in by_name {
+            parts.push(format!("{plugin}: {}", names.join(", ")));
+        }
+    }
+    if parts.is_empty() {
+        "the selected plugins have no knobs".into()
+    } else {
+        format!("knobs: {}", parts.join("; "))
+    }
 }
 
 /// Plans every (renderer, scene) job, renderer by renderer.

@@ -83,16 +83,14 @@ impl References {
         }
         // resvg can panic on hostile geometry (a finding for the plugin, not a reason for the
         // host to die): a panic here means "no reference".
-        let made = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            self.render(svg_path, width, height)
-        }))
-        .unwrap_or_else(|_| {
-            crate::errln!(
-                "host: resvg panicked rendering the reference of {name}; no reference for it"
-            );
-            None
-        })
-        .map(Arc::new);
+        let made = crate::run::process::catch_panic(|| self.render(svg_path, width, height))
+            .unwrap_or_else(|| {
+                crate::errln!(
+                    "host: resvg panicked rendering the reference of {name}; no reference for it"
+                );
+                None
+            })
+            .map(Arc::new);
         if let (Some(img), Some(dir)) = (&made, &self.dir) {
             let _ = std::fs::create_dir_all(dir);
             let _ = crate::imagefile::write(

@@ -641,13 +641,13 @@ pub struct BenchArgs {
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Longest output side in pixels.
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = 512, value_parser = parse_size)]
     pub size: u32,
     /// Wet frames per round.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, value_parser = parse_count)]
     pub frames: usize,
     /// Rounds; in-process and worker measurements alternate.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = parse_count)]
     pub rounds: usize,
     /// The null plugin's file. Default: the fixture built into target/.
     #[arg(long)]
@@ -664,13 +664,13 @@ pub struct BenchTessArgs {
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Tessellation tolerance.
-    #[arg(long, default_value_t = 0.1)]
+    #[arg(long, default_value_t = 0.1, value_parser = parse_positive)]
     pub tolerance: f64,
     /// Timed calls per round.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, value_parser = parse_count)]
     pub samples: usize,
     /// Rounds; in-process and plugin measurements alternate.
-    #[arg(long, default_value_t = 5)]
+    #[arg(long, default_value_t = 5, value_parser = parse_count)]
     pub rounds: usize,
     /// Write the table as CSV here too.
     #[arg(long)]

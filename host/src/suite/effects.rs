@@ -276,23 +276,26 @@ pub struct EffectsArgs {
     #[arg(short, long = "plugin", value_name = "NAME")]
     pub plugins: Vec<String>,
     /// Rounds; each renders both scenes of every pair, alternating which goes first.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = parse_count)]
     pub rounds: usize,
     /// Wet frames per scene and round.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = parse_count)]
     pub frames: usize,
     /// Longest output side in pixels.
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = parse_size)]
     pub size: u32,
     /// Shapes per scene.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = parse_count)]
     pub shapes: usize,
     /// Time limit of one job in seconds.
-    #[arg(long, default_value_t = 60)]
+    #[arg(long, default_value_t = 60, value_parser = parse_seconds)]
     pub timeout: u64,
     /// Folder the results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
+    #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
+    pub name: Option<String>,
 }
 
 /// Runs `host effects`: each effect's cost as the ratio of paired scenes with and without it.
@@ -302,7 +305,7 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
     if renderers.is_empty() {
         bail!("no renderer plugins found (see `host list`)");
     }
-    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let (run_id, run_dir) = create_run_dir(&args.out, args.name.as_deref())?;
     let dir = run_dir.join("generated/effects");
     std::fs::create_dir_all(&dir)?;
     let pairs = crate::suite::effects::pairs(args.shapes.max(1));

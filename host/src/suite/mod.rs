@@ -138,6 +138,7 @@ pub(crate) fn tool_run_info(
     knobs: &[(String, String)],
 ) -> RunInfo {
     RunInfo {
+        schema_version: crate::report::SCHEMA_VERSION,
         host_cost: None,
         run_id,
         state: "running".into(),

@@ -12,6 +12,83 @@ use crate::load::discover::{self, DiscoverOptions};
 use crate::load::Registry;
 use crate::scene::SceneOptions;
 
+/// A command line that names something that does not exist or cannot be used (an unknown
+/// plugin or knob, a missing assets path): exit code 2, as clap's own usage errors.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct UsageError(pub String);
+
+/// Whether `e` is a usage error: ours, a plugin selection that names no plugin, or a knob no
+/// plugin has or cannot take.
+pub fn is_usage_error(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.is::<UsageError>()
+            || c.is::<crate::load::SelectError>()
+            || c.is::<crate::run::plan::PlanError>()
+    })
+}
+
+/// An output size in pixels: 8 to 16384 (the longest side).
+pub fn parse_size(s: &str) -> Result<u32, String> {
+    let v: u32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number of pixels"))?;
+    if !(8..=16384).contains(&v) {
+        return Err(format!("{v} is outside 8..=16384 pixels"));
+    }
+    Ok(v)
+}
+
+/// A count that must be at least 1 (frames, samples, rounds, shapes).
+pub fn parse_count(s: &str) -> Result<usize, String> {
+    let v: usize = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if v == 0 {
+        return Err("must be at least 1".into());
+    }
+    Ok(v)
+}
+
+/// A time limit in whole seconds: 1 to 86400.
+pub fn parse_seconds(s: &str) -> Result<u64, String> {
+    let v: u64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number of seconds"))?;
+    if !(1..=86_400).contains(&v) {
+        return Err(format!("{v} is outside 1..=86400 seconds"));
+    }
+    Ok(v)
+}
+
+/// A finite number greater than 0 (milliseconds, seconds, tolerances, scales).
+pub fn parse_positive(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a number"))?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(format!("{s} must be a finite number greater than 0"));
+    }
+    Ok(v)
+}
+
+/// A share strictly between 0 and 1 (`0.02`; `2%` too).
+pub fn parse_share(s: &str) -> Result<f64, String> {
+    let v = match s.trim().strip_suffix('%') {
+        Some(p) => p.trim().parse::<f64>().map(|v| v / 100.0),
+        None => s.trim().parse::<f64>(),
+    }
+    .map_err(|_| format!("`{s}` is not a share (0.02 or 2%)"))?;
+    if !(v > 0.0 && v < 1.0) {
+        return Err(format!("{s} is outside 0 < share < 1"));
+    }
+    Ok(v)
+}
+
 /// Where plugins are looked for.
 #[derive(Debug, Args)]
 pub struct PluginArgs {
@@ -143,7 +220,9 @@ impl SceneArgs {
         if !self.assets.is_empty() {
             for a in &self.assets {
                 if !a.exists() {
-                    bail!("assets path {} does not exist", a.display());
+                    return Err(
+                        UsageError(format!("assets path {} does not exist", a.display())).into(),
+                    );
                 }
             }
             return Ok(self.assets.clone());

@@ -177,14 +177,17 @@ pub struct StabilityArgs {
     #[arg(long)]
     pub assets: Option<PathBuf>,
     /// Longest output side in pixels.
-    #[arg(long, default_value_t = 128)]
+    #[arg(long, default_value_t = 128, value_parser = parse_size)]
     pub size: u32,
     /// Time limit of one job in seconds.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, value_parser = parse_seconds)]
     pub timeout: u64,
     /// Folder the results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
+    #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
+    pub name: Option<String>,
     /// Jobs at once, one worker each (verdicts and images, nothing timed). Default: the
     /// core count.
     #[arg(long, default_value_t = default_jobs())]
@@ -204,7 +207,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
             .filter(|p| p.is_dir())
             .context("assets/hard not found; pass --assets")?,
     };
-    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let (run_id, run_dir) = create_run_dir(&args.out, args.name.as_deref())?;
     let meta_dir = run_dir.join("generated/metamorphic");
     std::fs::create_dir_all(&meta_dir)?;
     let mut files = plan::scene_files(std::slice::from_ref(&hard));

@@ -38,7 +38,7 @@ pub struct RunArgs {
     pub scenes: SceneArgs,
     /// Wet frames measured per scene (frames after prepare): exactly N. Default: adaptive,
     /// until the median's 95% interval is within `--precision` (at most 200 samples).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_count)]
     pub frames: Option<usize>,
     /// Dry samples per scene (a fresh prepare plus the first frame): exactly N. Default:
     /// adaptive like the wet frames (at most 30).
@@ -46,7 +46,7 @@ pub struct RunArgs {
     pub dry: Option<usize>,
     /// Adaptive sampling's target: the width of each series' median 95% interval relative to
     /// the median.
-    #[arg(long, default_value_t = 0.02, value_name = "SHARE")]
+    #[arg(long, default_value_t = 0.02, value_name = "SHARE", value_parser = parse_share)]
     pub precision: f64,
     /// Frames rendered and discarded before the wet samples.
     #[arg(long, default_value_t = 5)]
@@ -54,16 +54,16 @@ pub struct RunArgs {
     /// Seconds a render job may spend sampling after its cold frame before it stops early
     /// (keeping at least 3 dry and 5 wet samples; the row says `capped (time)`); 0: no limit.
     /// Default: 1.5 s with adaptive sampling, none with `--frames`.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = parse_positive)]
     pub job_budget: Option<f64>,
     /// Longest side of the output in pixels.
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = 512, value_parser = parse_size)]
     pub size: u32,
     /// Set a knob on every renderer that has it: `--knob msaa=4` (repeatable).
     #[arg(long = "knob", value_name = "NAME=VALUE", value_parser = parse_knob)]
     pub knobs: Vec<(String, String)>,
     /// Time limit of one job in seconds; the worker is killed past it.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, value_parser = parse_seconds)]
     pub timeout: u64,
     /// Folder the run's results folder is created in.
     #[arg(long, default_value = "results")]
@@ -73,11 +73,11 @@ pub struct RunArgs {
     #[arg(long = "suite", value_name = "SUITE", value_parser = ["render", "sweep", "tessellate", "scaling", "tolerance"])]
     pub suites: Vec<String>,
     /// Largest primitive count of the scaling suite.
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, default_value_t = 100_000, value_parser = parse_count)]
     pub scaling_max: usize,
     /// A scaling series stops climbing after the first count whose median call takes longer
     /// than this (larger counts are recorded `skipped`); 0: every count runs.
-    #[arg(long, default_value_t = 40.0, value_name = "MS")]
+    #[arg(long, default_value_t = 40.0, value_name = "MS", value_parser = parse_positive)]
     pub scaling_call_ms: f64,
     /// Generator layout of the scaling suite: `random` (same-size primitives at random
     /// places), `thesis` (the thesis' shrinking grid: triangles, quadratics, cubics) or
@@ -86,13 +86,13 @@ pub struct RunArgs {
     pub scaling_layout: ScalingLayout,
     /// Timed calls per tessellation job: exactly N (within `--tess-budget-ms`). Default:
     /// adaptive, until the median's 95% interval is within `--precision` (at most 40).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = parse_count)]
     pub tess_samples: Option<usize>,
     /// Discarded tessellation calls before the timed ones.
     #[arg(long, default_value_t = 2)]
     pub tess_warmup: usize,
     /// Milliseconds after which a tessellation job stops sampling (it takes at least 5).
-    #[arg(long, default_value_t = 600)]
+    #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u64).range(1..))]
     pub tess_budget_ms: u64,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
     /// job's round trip through a worker, resvg in-process vs worker on the tiger).
@@ -118,9 +118,14 @@ pub struct RunArgs {
     pub memory_limit: MemoryLimit,
     /// Finish an interrupted run in its folder: jobs already recorded are kept, the rest run
     /// with the options the run started with (other options are ignored).
-    #[arg(long, value_name = "RUN_DIR")]
+    #[arg(long, value_name = "RUN_DIR|NAME")]
     #[serde(skip)]
     pub resume: Option<PathBuf>,
+    /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
+    /// `<out>/latest` always points at the newest run.
+    #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
+    #[serde(default)]
+    pub name: Option<String>,
 }
 
 impl RunArgs {
@@ -189,6 +194,7 @@ impl Suites {
 pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Outcome> {
     let resumed = match &given.resume {
         Some(dir) => {
+            let dir = &crate::report::resolve_run(dir, &given.out)?;
             let info = RunInfo::read(dir)?;
             let mut args: RunArgs = serde_json::from_value(info.args.clone())
                 .with_context(|| format!("{}: run.json has no usable options", dir.display()))?;
@@ -241,7 +247,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     }
     let (run_dir, resumed) = match resumed {
         Some((dir, info, _)) => (dir, Some(info)),
-        None => (create_run_dir(&args.out)?.1, None),
+        None => (create_run_dir(&args.out, args.name.as_deref())?.1, None),
     };
     let mut scenes = plan::load_scenes(&files, &args.scenes.options());
     for s in &scenes {
@@ -471,6 +477,8 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         .collect();
     report::files::write_profile_csv(&run_dir.join("profile.csv"), &profile)?;
     let interrupt = Arc::new(AtomicBool::new(false));
+    // A reader that goes away (`host run | head`) stops the run as Ctrl-C does.
+    crate::out::on_close(interrupt.clone());
     {
         let flag = interrupt.clone();
         // A second Ctrl-C while the first is being handled ends the host at once.
@@ -568,7 +576,12 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     crate::outln!("results: {}", run_dir.display());
     if interrupted {
         crate::errln!(
-            "host: run interrupted; finish it with: host run --resume {}",
+            "host: run {}; finish it with: host run --resume {}",
+            if crate::out::any_closed() {
+                "stopped: its output was closed"
+            } else {
+                "interrupted"
+            },
             run_dir.display()
         );
         return Ok(crate::suite::Outcome::Interrupted);
@@ -622,6 +635,7 @@ pub(crate) fn new_run_info(
     scenes: &[plan::SceneEntry],
 ) -> Result<RunInfo> {
     Ok(RunInfo {
+        schema_version: crate::report::SCHEMA_VERSION,
         host_cost: None,
         run_id,
         state: "running".into(),

@@ -44,11 +44,41 @@ pub fn adopt_orphans() {
     unsafe {
         libc::prctl(libc::PR_SET_CHILD_SUBREAPER, 1, 0, 0, 0);
     }
-    let previous = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        kill_all();
-        previous(info);
-    }));
+    install_panic_hook();
+}
+
+thread_local! {
+    /// Set while [`catch_panic`] runs its closure on this thread.
+    static CATCHING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// The host's panic hook, installed once: a panic inside [`catch_panic`] is silent (it is a
+/// result, reported by the caller); any other panic is a host bug, so every live worker group
+/// is killed before the standard message.
+fn install_panic_hook() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if CATCHING.with(|c| c.get()) {
+                return;
+            }
+            kill_all();
+            previous(info);
+        }));
+    });
+}
+
+/// Runs `f` and turns a panic into `None`, without the hook's message or its killing of
+/// the workers: for third-party code the host runs in its own process (resvg rendering a
+/// reference or the direct conformance check), whose panic on hostile input is a finding
+/// about that input, not a host bug.
+pub fn catch_panic<T>(f: impl FnOnce() -> T) -> Option<T> {
+    install_panic_hook();
+    let was = CATCHING.with(|c| c.replace(true));
+    let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    CATCHING.with(|c| c.set(was));
+    r.ok()
 }
 
 /// Kills every live group and the orphans the host adopted (before an early exit).

@@ -36,11 +36,14 @@ pub struct ConformanceArgs {
     #[arg(long = "knob", value_name = "NAME=VALUE", value_parser = parse_knob)]
     pub knobs: Vec<(String, String)>,
     /// Time limit of one test in seconds.
-    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u64).range(1..=3600))]
+    #[arg(long, default_value_t = 30, value_parser = parse_seconds)]
     pub timeout: u64,
     /// Folder the results folder is created in.
     #[arg(long, default_value = "results")]
     pub out: PathBuf,
+    /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
+    #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
+    pub name: Option<String>,
     /// Skip the in-process resvg baseline (run when the resvg plugin is judged).
     #[arg(long)]
     pub no_direct: bool,
@@ -277,7 +280,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
             knobs: args.knobs.clone(),
         },
     )?;
-    let (run_id, run_dir) = create_run_dir(&args.out)?;
+    let (run_id, run_dir) = create_run_dir(&args.out, args.name.as_deref())?;
     let filters: Vec<&str> = args.filter.iter().map(|f| f.text.as_str()).collect();
     let info = tool_run_info(
         run_id,

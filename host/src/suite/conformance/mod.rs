@@ -291,7 +291,10 @@ pub fn direct_resvg(cases: &[TestCase], corpus: &Path) -> Vec<bool> {
             };
             Some(compare(&reference, &out, 1).ok()?.differing == 0)
         };
-        render().unwrap_or(false)
+        // resvg may panic on a hostile test: that test fails, the host goes on.
+        crate::run::process::catch_panic(render)
+            .flatten()
+            .unwrap_or(false)
     })
 }
 

@@ -1,0 +1,244 @@
+//! Fit for scripts and CI: JSON documents of a documented shape, named runs with a `latest`
+//! link, usage errors (exit 2) before anything is created.
+
+use std::path::Path;
+
+use serde_json::Value;
+
+use crate::support::{host, root, run_dirs, scene_dir};
+
+/// The shape of a JSON document: every value replaced by its type, arrays by the merged
+/// shape of their elements (`[]` when empty), objects' keys sorted.
+fn shape(v: &Value) -> Value {
+    match v {
+        Value::Null => "null".into(),
+        Value::Bool(_) => "bool".into(),
+        Value::Number(_) => "number".into(),
+        Value::String(_) => "string".into(),
+        Value::Array(a) => match a.iter().map(shape).reduce(|x, y| merge(&x, &y)) {
+            Some(m) => Value::Array(vec![m]),
+            None => "[]".into(),
+        },
+        Value::Object(o) => Value::Object(o.iter().map(|(k, v)| (k.clone(), shape(v))).collect()),
+    }
+}
+
+fn merge(a: &Value, b: &Value) -> Value {
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) => {
+            let mut out = x.clone();
+            for (k, v) in y {
+                let m = match x.get(k) {
+                    Some(u) => merge(u, v),
+                    None => v.clone(),
+                };
+                out.insert(k.clone(), m);
+            }
+            Value::Object(out)
+        }
+        (Value::Array(x), Value::Array(y)) => Value::Array(vec![merge(&x[0], &y[0])]),
+        (Value::String(s), _) if s == "[]" => b.clone(),
+        (_, Value::String(s)) if s == "[]" => a.clone(),
+        _ if a == b => a.clone(),
+        (Value::String(x), Value::String(y)) => {
+            let mut parts: Vec<&str> = x.split('|').chain(y.split('|')).collect();
+            parts.sort();
+            parts.dedup();
+            parts.join("|").into()
+        }
+        _ => panic!("cannot merge {a} and {b}"),
+    }
+}
+
+fn json_of(args: &[&str], plugin_path: Option<&Path>) -> Value {
+    let out = host(args, plugin_path).ok();
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("not JSON ({e}): {out}"))
+}
+
+/// One quick resvg run on `scenes` into `out`, named `name`.
+fn quick_run(scenes: &Path, out: &Path, name: Option<&str>) -> crate::support::Run {
+    let mut args = vec![
+        "run",
+        "--plugin",
+        "resvg",
+        "--suite",
+        "render",
+        "--frames",
+        "3",
+        "--dry",
+        "1",
+        "--assets",
+        scenes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    if let Some(n) = name {
+        args.extend(["--name", n]);
+    }
+    host(&args, None)
+}
+
+#[test]
+fn json_documents_keep_their_documented_shape() {
+    // `list`: the workspace's plugins and one refused file, so no array is empty.
+    let extra = tempfile::tempdir().unwrap();
+    std::fs::write(extra.path().join("libnot_a_plugin.so"), b"not ELF").unwrap();
+    let mut list = json_of(&["list", "--json"], Some(extra.path()));
+    assert_eq!(list["schema"], "vgpu-bench/list");
+    assert_eq!(list["schema_version"], 1);
+    // Which system renderers are built differs between machines: checked apart.
+    let not_built = list.as_object_mut().unwrap().remove("not_built").unwrap();
+    for p in not_built.as_array().unwrap() {
+        assert!(p["name"].is_string() && p["apt"].is_array(), "{p}");
+    }
+    assert!(list["refused"][0]["error"].is_string());
+
+    let scenes = scene_dir(
+        &["shapes.svg", "gradients.svg"],
+        &[(
+            "malformed.svg",
+            b"<svg xmlns=\"http://www.w3.org/2000/svg\"><rect",
+        )],
+    );
+    let scenes_doc = json_of(
+        &[
+            "scenes",
+            "--json",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(scenes_doc["scenes"].as_array().unwrap().len(), 3);
+
+    let out = tempfile::tempdir().unwrap();
+    let one = scene_dir(&["shapes.svg"], &[]);
+    quick_run(one.path(), out.path(), Some("old")).ok();
+    quick_run(one.path(), out.path(), Some("new")).ok();
+    let run = host(
+        &[
+            "compare",
+            "--results",
+            out.path().to_str().unwrap(),
+            "--judge-noisy",
+            "--json",
+            "old",
+            "new",
+        ],
+        None,
+    );
+    let compare: Value =
+        serde_json::from_str(&run.stdout()).unwrap_or_else(|e| panic!("{e}: {}", run.stdout()));
+    assert_eq!(compare["schema"], "vgpu-bench/compare");
+    assert!(compare["timings"].as_array().unwrap().len() >= 2);
+
+    let doc = serde_json::json!({
+        "list": shape(&list),
+        "scenes": shape(&scenes_doc),
+        "compare": shape(&compare),
+    });
+    let text = serde_json::to_string_pretty(&doc).unwrap() + "\n";
+    let snapshot = root().join("tests/snapshots/json-shapes.json");
+    if std::env::var_os("VGPU_UPDATE_SNAPSHOTS").is_some() {
+        std::fs::write(&snapshot, &text).unwrap();
+    }
+    let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
+    assert_eq!(
+        text, expected,
+        "a --json document changed shape: raise report::SCHEMA_VERSION if a field was renamed or removed, update the README's Machine-readable output, and rerun with VGPU_UPDATE_SNAPSHOTS=1"
+    );
+}
+
+#[test]
+fn runs_have_names_a_latest_link_and_compare_takes_names() {
+    let out = tempfile::tempdir().unwrap();
+    let scenes = scene_dir(&["shapes.svg"], &[]);
+    quick_run(scenes.path(), out.path(), Some("baseline")).ok();
+    quick_run(scenes.path(), out.path(), None).ok();
+    let dirs = run_dirs(out.path());
+    assert_eq!(dirs.len(), 2, "{dirs:?}");
+    assert!(out.path().join("baseline/run.json").is_file());
+    let stamped = dirs.iter().find(|d| !d.ends_with("baseline")).unwrap();
+    let latest = std::fs::read_link(out.path().join("latest")).unwrap();
+    assert_eq!(
+        out.path().join(latest),
+        *stamped,
+        "latest is the newest run"
+    );
+    let info: Value =
+        serde_json::from_str(&std::fs::read_to_string(stamped.join("run.json")).unwrap()).unwrap();
+    assert_eq!(info["schema_version"], 1);
+
+    // By name, from the results folder.
+    let r = host(
+        &[
+            "compare",
+            "--results",
+            out.path().to_str().unwrap(),
+            "baseline",
+            "latest",
+        ],
+        None,
+    );
+    assert!(matches!(r.code(), Some(0 | 3)), "{}", r.stderr());
+    assert!(r.stdout().contains("compared "), "{}", r.stdout());
+    let r = host(
+        &[
+            "compare",
+            "--results",
+            out.path().to_str().unwrap(),
+            "baseline",
+            "nope",
+        ],
+        None,
+    );
+    assert_eq!(r.code(), Some(1));
+    assert!(r.stderr().contains("no run folder nope"), "{}", r.stderr());
+
+    // A name is not reused, and `latest` is not a name.
+    let again = quick_run(scenes.path(), out.path(), Some("baseline"));
+    assert_eq!(again.code(), Some(1), "{}", again.stderr());
+    assert!(again.stderr().contains("exists"), "{}", again.stderr());
+    let bad = quick_run(scenes.path(), out.path(), Some("latest"));
+    assert_eq!(bad.code(), Some(2), "{}", bad.stderr());
+    assert_eq!(run_dirs(out.path()).len(), 2, "nothing created");
+}
+
+#[test]
+fn usage_errors_exit_2_and_create_nothing() {
+    let out = tempfile::tempdir().unwrap();
+    let o = out.path().to_str().unwrap();
+    for (args, says) in [
+        (vec!["run", "--size", "0"], "0 is outside 8..=16384 pixels"),
+        (vec!["run", "--frames", "0"], "must be at least 1"),
+        (vec!["run", "--precision", "1.5"], "outside 0 < share < 1"),
+        (vec!["run", "--timeout", "0"], "outside 1..=86400 seconds"),
+        (vec!["run", "--job-budget=-1"], "greater than 0"),
+        (vec!["stability", "--size", "99999"], "outside 8..=16384"),
+        (vec!["effects", "--rounds", "0"], "must be at least 1"),
+        (
+            vec!["generate", "--kind", "cubic", "--count", "0", "--out", o],
+            "must be at least 1",
+        ),
+        (vec!["run", "--plugin", "nope"], "plugin `nope` not found"),
+        (
+            vec![
+                "run", "--plugin", "resvg", "--plugin", "lyon", "--knob", "bogus=1",
+            ],
+            "no selected plugin has a knob `bogus` (knobs: resvg: anti_alias; lyon: tolerance",
+        ),
+    ] {
+        let mut a = args.clone();
+        if a[0] != "generate" {
+            a.extend(["--out", o]);
+        }
+        let r = host(&a, None);
+        assert_eq!(r.code(), Some(2), "{a:?}: {}", r.stderr());
+        assert!(r.stderr().contains(says), "{a:?}: {}", r.stderr());
+    }
+    assert_eq!(
+        std::fs::read_dir(out.path()).unwrap().count(),
+        0,
+        "a command refused for its arguments creates nothing"
+    );
+}
