@@ -100,8 +100,9 @@ fn each_file_loads_as_its_own_plugin() {
     let names: Vec<&str> = out
         .lines()
         .filter(|l| l.contains(".so"))
-        .filter_map(|l| l.split('┆').next())
-        .map(|c| c.trim_matches(|ch: char| ch == '│' || ch.is_whitespace()))
+        // Piped, tables are ASCII: `| name | role | ... |`.
+        .filter_map(|l| l.split('|').nth(1))
+        .map(str::trim)
         .collect();
     assert!(names.contains(&"null"), "{out}");
     assert!(names.contains(&"resvg"), "{out}");

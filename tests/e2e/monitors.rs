@@ -135,7 +135,7 @@ fn monitor_table_prints_the_cpu_split_per_second() {
     );
     let line = stdout
         .lines()
-        .find(|l| l.contains("faulty") && l.contains('┆') && l.split('┆').count() == 9);
+        .find(|l| l.contains("faulty") && l.starts_with('|') && l.split('|').count() == 11);
     assert!(line.is_some(), "a row per second: {stdout}");
     let mut r = csv::Reader::from_path(only_run_dir(out.path()).join("monitors/sys.csv")).unwrap();
     assert!(r.headers().unwrap().iter().any(|h| h == "iowait"));

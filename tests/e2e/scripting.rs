@@ -242,3 +242,49 @@ fn usage_errors_exit_2_and_create_nothing() {
         "a command refused for its arguments creates nothing"
     );
 }
+
+#[test]
+fn piped_tables_are_ascii_and_piped_runs_log_one_line_per_job() {
+    let out = host(&["scenes", "--features"], None).ok();
+    assert!(out.starts_with("+-"), "{out}");
+    assert!(
+        !out.contains(['│', '┆', '═', '┌']),
+        "box drawing in a pipe: {out}"
+    );
+    let results = tempfile::tempdir().unwrap();
+    let scenes = scene_dir(&["shapes.svg", "strokes.svg"], &[]);
+    let log = quick_run(scenes.path(), results.path(), None).ok();
+    let lines: Vec<&str> = log.lines().filter(|l| l.starts_with('[')).collect();
+    assert_eq!(lines.len(), 2, "{log}");
+    assert!(
+        lines[0].starts_with("[1/2] resvg shapes.svg render: ok, wet median ")
+            && lines[0].ends_with(" ms"),
+        "{log}"
+    );
+    let quiet = host(
+        &[
+            "-q",
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--frames",
+            "3",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--out",
+            results.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(
+        !quiet.ok().lines().any(|l| l.starts_with('[')),
+        "-q: no job lines"
+    );
+    assert!(
+        !quiet.stderr().contains("host: sandbox"),
+        "{}",
+        quiet.stderr()
+    );
+}

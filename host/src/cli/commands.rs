@@ -156,8 +156,7 @@ pub(crate) fn list(plugin_args: &PluginArgs, args: &ListArgs, verbose: bool) -> 
         crate::outln!("{}", serde_json::to_string_pretty(&list_json(&reg))?);
         return Ok(());
     }
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     t.set_header(["name", "role", "kind", "input", "version", "file"]);
     for p in &reg.plugins {
         let file = p.path.display().to_string();
@@ -321,8 +320,7 @@ pub(crate) fn scenes(args: &ScenesArgs) -> Result<()> {
         crate::outln!("{}", serde_json::to_string_pretty(&scenes_json(&entries))?);
         return Ok(());
     }
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     let mut header = vec!["scene", "size", "paths", "commands", "status"];
     if args.features {
         header.push("features");

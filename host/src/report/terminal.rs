@@ -169,8 +169,7 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
 
 /// The render summary: one line per (renderer, scene).
 pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     t.set_header([
         "plugin",
         "scene",
@@ -268,10 +267,22 @@ pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
     out
 }
 
-/// An empty table in the house preset with `header`.
-pub fn table(header: &[&str]) -> comfy_table::Table {
+/// An empty table in the house style: box-drawing lines fitted to the terminal's width on a
+/// terminal; plain ASCII, as wide as its content, when stdout is a pipe, a file or a CI log.
+pub fn new_table() -> comfy_table::Table {
     let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    if std::io::stdout().is_terminal() {
+        t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+        t.set_content_arrangement(comfy_table::ContentArrangement::Dynamic);
+    } else {
+        t.load_preset(comfy_table::presets::ASCII_FULL_CONDENSED);
+    }
+    t
+}
+
+/// An empty table in the house style with `header`.
+pub fn table(header: &[&str]) -> comfy_table::Table {
+    let mut t = new_table();
     t.set_header(header.iter().copied());
     t
 }

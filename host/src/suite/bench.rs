@@ -317,8 +317,7 @@ pub fn overhead(plugin_args: &PluginArgs, args: &BenchArgs) -> Result<()> {
     let sandbox = crate::run::plan::sandbox_for(&scenes, &SceneOptions::default());
     let sandboxed = sandbox.policy().is_some();
     crate::outln!("sandbox: {}", sandbox.describe());
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     let mut header = vec![
         "round",
         "in-process ms",
@@ -577,8 +576,7 @@ pub fn tessellation(plugin_args: &PluginArgs, args: &BenchTessArgs) -> Result<()
         args.samples,
         args.rounds
     );
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     t.set_header(["round", "in-process ms", "plugin ms", "ratio", "triangles"]);
     let (mut ratios, mut direct, mut plugin) = (vec![], vec![], vec![]);
     let mut csv_rows = vec![];

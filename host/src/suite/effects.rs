@@ -383,8 +383,7 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         w.serialize(c)?;
     }
     w.flush()?;
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     t.set_header([
         "renderer",
         "effect",

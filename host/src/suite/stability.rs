@@ -451,8 +451,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         })
         .flatten()
         .collect();
-    let mut t = comfy_table::Table::new();
-    t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
+    let mut t = crate::report::terminal::new_table();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
     t.set_header(header);

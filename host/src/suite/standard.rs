@@ -438,7 +438,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                 }
             }
             info.state = "running".into();
-            crate::errln!(
+            crate::noteln!(
                 "host: resuming {}: {} of {} jobs already recorded",
                 dir.display(),
                 done.len(),
@@ -456,7 +456,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         }
     };
     let sandbox = crate::run::plan::sandbox_for(&scenes, &args.scenes.options());
-    crate::errln!("host: sandbox: {}", sandbox.describe());
+    crate::noteln!("host: sandbox: {}", sandbox.describe());
     info.options.insert("sandbox".into(), sandbox.describe());
     info.write(&run_dir)?;
     let profile: Vec<report::files::ProfileLine<'_>> = scenes

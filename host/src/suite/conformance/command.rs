@@ -270,7 +270,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     }
     plan::check_knob_names(&renderers, &args.knobs)?;
     let options = conf::scene_options(&args.corpus);
-    crate::errln!("host: {} tests; loading scenes", cases.len());
+    crate::noteln!("host: {} tests; loading scenes", cases.len());
     let scenes = conf::scenes(&cases, &options);
     let jobs = plan::plan_render(
         &renderers,
