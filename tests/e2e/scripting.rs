@@ -288,3 +288,69 @@ fn piped_tables_are_ascii_and_piped_runs_log_one_line_per_job() {
         quiet.stderr()
     );
 }
+
+#[test]
+fn render_writes_one_frame_and_with_diff_the_reference_and_the_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("out/shapes.png");
+    let scene = root().join("assets/shapes.svg");
+    let out = host(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--size",
+            "200",
+        ],
+        None,
+    )
+    .ok();
+    assert!(out.contains("by resvg"), "{out}");
+    let img = crate::support::read_png(&png);
+    assert_eq!(img.width.max(img.height), 200);
+    assert!(img.data.chunks(4).any(|p| p[3] > 0), "something is drawn");
+
+    let out = host(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--plugin",
+            "vello-cpu",
+            "--size",
+            "200",
+            "--diff",
+        ],
+        None,
+    )
+    .ok();
+    assert!(out.contains("by vello-cpu"), "{out}");
+    assert!(
+        out.contains("against resvg at 4x supersampling: mean error "),
+        "{out}"
+    );
+    let strip = crate::support::read_png(&dir.path().join("out/shapes.diff.png"));
+    assert_eq!(strip.width, img.width * 3, "reference | diff | output");
+    let reference = crate::support::read_png(&dir.path().join("out/shapes.reference.png"));
+    assert_eq!((reference.width, reference.height), (img.width, img.height));
+
+    let r = host(
+        &["render", "/no/such.svg", "-o", png.to_str().unwrap()],
+        None,
+    );
+    assert_eq!(r.code(), Some(2), "{}", r.stderr());
+    let r = host(
+        &[
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+            "--plugin",
+            "nope",
+        ],
+        None,
+    );
+    assert_eq!(r.code(), Some(2), "{}", r.stderr());
+}

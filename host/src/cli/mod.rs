@@ -59,6 +59,9 @@ pub enum Commands {
     Generate(GenerateArgs),
     /// Render a resvg-style test suite and judge each test against its reference PNG.
     Conformance(ConformanceArgs),
+    /// Render one scene to a PNG with one renderer; `--diff` adds the reference, a diff and
+    /// the error figures.
+    Render(crate::suite::render::RenderArgs),
     /// What each effect costs: scene pairs identical but for one effect, frame-time ratios.
     Effects(EffectsArgs),
     /// Hard cases and metamorphic checks: what stays stable, and where each plugin breaks.
@@ -226,6 +229,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
             done(crate::suite::bench::tessellation(&cli.plugins, &args))
         }
         Commands::Generate(args) => done(generate_files(&args)),
+        Commands::Render(args) => done(crate::suite::render::run(&cli.plugins, &args)),
         Commands::Conformance(args) => crate::suite::conformance::run(&cli.plugins, &args),
         Commands::Effects(args) => done(crate::suite::effects::run(&cli.plugins, &args)),
         Commands::Stability(args) => done(crate::suite::stability::run(&cli.plugins, &args)),

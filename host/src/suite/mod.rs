@@ -43,6 +43,7 @@ pub mod conformance;
 pub mod effects;
 pub mod stability;
 pub mod check;
+pub mod render;
 pub mod bench;
 
 /// Runs the jobs of a tool (conformance, effects, stability): files as usual, progress and
