@@ -30,7 +30,7 @@ fn render_rows_carry_error_against_a_supersampled_reference() {
     let dir = only_run_dir(out.path());
     for r in rows(&dir) {
         let a = &r["accuracy"];
-        let mae = a["mae"]
+        let mae = a["mae_0_255"]
             .as_f64()
             .unwrap_or_else(|| panic!("no accuracy: {r}"));
         // resvg against its own 4x supersampled rendering: close, but not identical at edges.
@@ -71,21 +71,28 @@ fn sweep_prints_the_accuracy_cost_table_with_a_pareto_front() {
     .ok();
     assert!(stdout.contains("what accuracy costs"), "{stdout}");
     let dir = only_run_dir(out.path());
+    // Per job in accuracy_cost.csv, per setting in accuracy_cost_summary.csv.
     let mut r = csv::Reader::from_path(dir.join("accuracy_cost.csv")).unwrap();
-    let recs: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
-    let all: Vec<_> = recs.iter().filter(|x| &x[2] == "all").collect();
+    let per_job: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
+    assert_eq!(per_job.len(), 2, "one scene at two settings: {per_job:?}");
+    assert!(per_job.iter().all(|x| &x[2] == "shapes.svg"));
+    let mut r = csv::Reader::from_path(dir.join("accuracy_cost_summary.csv")).unwrap();
+    let h = r.headers().unwrap().clone();
+    let col = |n: &str| h.iter().position(|x| x == n).unwrap();
+    let all: Vec<csv::StringRecord> = r.records().map(Result::unwrap).collect();
     assert_eq!(all.len(), 2, "anti_alias on and off");
     let on = all.iter().find(|x| &x[1] == "anti_alias=on").unwrap();
     let off = all.iter().find(|x| &x[1] == "anti_alias=off").unwrap();
-    let err = |x: &csv::StringRecord| x[6].parse::<f64>().unwrap();
+    let err = |x: &csv::StringRecord| x[col("mean_error_pct")].parse::<f64>().unwrap();
     assert!(
         err(on) < err(off),
         "anti-aliasing is closer to the reference"
     );
     assert!(
-        all.iter().any(|x| &x[8] == "true"),
+        all.iter().any(|x| &x[col("pareto")] == "true"),
         "someone is on the front"
     );
+    assert_eq!(&on[col("scenes")], "1");
     assert!(dir.join("plots/accuracy_cost.svg").is_file());
 }
 

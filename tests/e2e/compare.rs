@@ -98,7 +98,7 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
         if scene == "shapes.svg" {
             let steady: Vec<u64> = (0..20).map(|i| 1_000_000 + (i % 5) * 2_000).collect();
             row["frames_ns"] = serde_json::json!(steady);
-            row["wet"]["median"] = serde_json::json!(1_004_000.0);
+            row["wet_ns"]["median"] = serde_json::json!(1_004_000.0);
         }
     });
     let worse = edited(&run, &out.path().join("b"), |scene, row| {
@@ -106,11 +106,11 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
             // Every wet frame 30% slower.
             scale(&mut row["frames_ns"], 1.3);
             for k in ["median", "median_ci_low", "median_ci_high"] {
-                scale(&mut row["wet"][k], 1.3);
+                scale(&mut row["wet_ns"][k], 1.3);
             }
             // And one level (of 255) more error on every channel of every pixel.
-            let mae = row["accuracy"]["mae"].as_f64().unwrap();
-            row["accuracy"]["mae"] = (mae + 1.0).into();
+            let mae = row["accuracy"]["mae_0_255"].as_f64().unwrap();
+            row["accuracy"]["mae_0_255"] = (mae + 1.0).into();
         } else {
             row["status"] = "crashed: SIGSEGV".into();
             row["status_kind"] = "crashed".into();

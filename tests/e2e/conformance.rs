@@ -80,7 +80,7 @@ fn a_baseline_gates_the_build_and_names_the_test_that_regressed() {
     let saved = std::fs::read_to_string(&baseline).unwrap();
     assert_eq!(
         saved,
-        "renderer,test,verdict\nresvg,shapes/square.svg,strict\nresvg,structure/empty.svg,strict\n"
+        "plugin,test,verdict\nresvg,shapes/square.svg,strict\nresvg,structure/empty.svg,strict\n"
     );
 
     // The same renderer again: nothing regressed.
@@ -113,7 +113,7 @@ fn a_baseline_gates_the_build_and_names_the_test_that_regressed() {
     let gate_csv = std::fs::read_to_string(last.join("gate.csv")).unwrap();
     assert_eq!(
         gate_csv,
-        "renderer,test,change,baseline_verdict,verdict\nresvg,shapes/square.svg,regression,strict,failed\n"
+        "plugin,test,change,baseline_verdict,verdict\nresvg,shapes/square.svg,regression,strict,failed\n"
     );
     let diff = crate::support::read_png(&last.join("images/resvg/shapes__square.diff.png"));
     assert_eq!(

@@ -55,10 +55,10 @@ fn a_c_renderer_is_listed_and_measured_like_any_other() {
     let rows = rows(&only_run_dir(out.path()));
     let rects = rows.iter().find(|r| r["scene"] == "rects.svg").unwrap();
     assert_eq!(rects["status"], "ok", "{rects}");
-    assert_eq!(rects["wet"]["n"], 5);
+    assert_eq!(rects["wet_ns"]["n"], 5);
     assert_eq!(rects["device"]["abi"], "C table v1");
     // Exact-coverage rectangles: close to the supersampled reference.
-    let mae = rects["accuracy"]["mae"].as_f64().unwrap() / 255.0 * 100.0;
+    let mae = rects["accuracy"]["mae_0_255"].as_f64().unwrap() / 255.0 * 100.0;
     assert!(mae < 0.2, "mean error {mae}%");
     // It declared no strokes, so the stroked scene never reached it.
     let stroked = rows.iter().find(|r| r["scene"] == "stroked.svg").unwrap();
@@ -193,9 +193,9 @@ fn a_v2_display_list_renderer_gets_the_scene_options_and_knobs_and_hands_back_bg
     assert!(r["device"]["serif"].as_str().is_some(), "{r}");
     assert_eq!(r["counters"]["rects"], 2.0);
     // BGRA rows with padding, converted by the host after the timed readback.
-    assert!(r["readback"]["n"].as_u64().unwrap() > 0);
-    assert_eq!(r["convert"]["n"], r["readback"]["n"], "{r}");
-    let mae = r["accuracy"]["mae"].as_f64().unwrap() / 255.0 * 100.0;
+    assert!(r["readback_ns"]["n"].as_u64().unwrap() > 0);
+    assert_eq!(r["convert_ns"]["n"], r["readback_ns"]["n"], "{r}");
+    let mae = r["accuracy"]["mae_0_255"].as_f64().unwrap() / 255.0 * 100.0;
     assert!(
         mae < 0.2,
         "mean error {mae}% (channels swapped or rows misread?)"
@@ -208,7 +208,7 @@ fn a_v2_display_list_renderer_gets_the_scene_options_and_knobs_and_hands_back_bg
         None,
         &["--knob", "coverage=center"],
     );
-    let aliased = centre[0]["accuracy"]["mae"].as_f64().unwrap() / 255.0 * 100.0;
+    let aliased = centre[0]["accuracy"]["mae_0_255"].as_f64().unwrap() / 255.0 * 100.0;
     assert!(aliased > mae, "center {aliased}% vs exact {mae}%");
 }
 

@@ -129,7 +129,7 @@ fn fault_matrix_in_one_run_records_every_job_once_with_its_status() {
     assert!(
         healthy
             .iter()
-            .all(|r| r["status"] == "ok" && r["wet"]["n"] == 5),
+            .all(|r| r["status"] == "ok" && r["wet_ns"]["n"] == 5),
         "resvg rows must all be ok"
     );
     let clean_out = tempfile::tempdir().unwrap();

@@ -76,7 +76,10 @@ fn row<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a serd
 }
 
 fn mae_share(r: &serde_json::Value) -> f64 {
-    r["accuracy"]["mae"].as_f64().expect("an accuracy figure") / 255.0
+    r["accuracy"]["mae_0_255"]
+        .as_f64()
+        .expect("an accuracy figure")
+        / 255.0
 }
 
 #[test]

@@ -55,10 +55,10 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
     for good in ["shapes.svg", "gradients.svg"] {
         let r = row(good);
         assert_eq!(r["status"], "ok", "{r}");
-        assert_eq!(r["wet"]["n"], 7);
-        assert_eq!(r["dry"]["n"], 3);
+        assert_eq!(r["wet_ns"]["n"], 7);
+        assert_eq!(r["dry_ns"]["n"], 3);
         assert_eq!(r["frames_ns"].as_array().unwrap().len(), 7);
-        let wet = &r["wet"];
+        let wet = &r["wet_ns"];
         let (min, med, max) = (
             wet["min"].as_f64().unwrap(),
             wet["median"].as_f64().unwrap(),
@@ -70,7 +70,7 @@ fn run_resvg_writes_every_result_file_and_a_row_per_scene() {
                 && med <= wet["median_ci_high"].as_f64().unwrap()
         );
         assert!(r["init_ns"].as_u64().unwrap() > 0);
-        assert!(r["readback"]["median"].as_f64().unwrap() > 0.0);
+        assert!(r["readback_ns"]["median"].as_f64().unwrap() > 0.0);
         assert_eq!(
             (r["width"].as_u64(), r["height"].as_u64()),
             (Some(64), Some(64))

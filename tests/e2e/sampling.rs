@@ -27,9 +27,9 @@ fn series_sample_until_their_interval_converges_or_say_they_were_capped() {
             wet == "converged" || wet.starts_with("capped ("),
             "adaptive rows end converged or capped: {r}"
         );
-        let n = r["wet"]["n"].as_u64().unwrap();
+        let n = r["wet_ns"]["n"].as_u64().unwrap();
         assert!((5..=200).contains(&n), "{r}");
-        let e = &r["wet"];
+        let e = &r["wet_ns"];
         let width = (e["median_ci_high"].as_f64().unwrap() - e["median_ci_low"].as_f64().unwrap())
             / e["median"].as_f64().unwrap();
         assert!(width.is_finite() && width >= 0.0, "{r}");
@@ -46,8 +46,8 @@ fn series_sample_until_their_interval_converges_or_say_they_were_capped() {
 fn frames_n_means_exactly_n() {
     let out = tempfile::tempdir().unwrap();
     for r in run(&["--frames", "7", "--dry", "4"], out.path()) {
-        assert_eq!(r["wet"]["n"], 7, "{r}");
-        assert_eq!(r["dry"]["n"], 4, "{r}");
+        assert_eq!(r["wet_ns"]["n"], 7, "{r}");
+        assert_eq!(r["dry_ns"]["n"], 4, "{r}");
         assert_eq!(r["sampling"]["wet"], "fixed", "{r}");
     }
 }

@@ -354,3 +354,185 @@ fn render_writes_one_frame_and_with_diff_the_reference_and_the_error() {
     );
     assert_eq!(r.code(), Some(2), "{}", r.stderr());
 }
+
+/// The README's list of results files: file name to its documented columns (`knob_<name>`
+/// where knob columns follow).
+fn documented_columns() -> std::collections::BTreeMap<String, Vec<String>> {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let mut out = std::collections::BTreeMap::new();
+    for line in readme.lines() {
+        let Some(rest) = line.strip_prefix("- `") else {
+            continue;
+        };
+        let Some((file, cols)) = rest.split_once('`') else {
+            continue;
+        };
+        if !file.ends_with(".csv") && !file.ends_with("--csv") {
+            continue;
+        }
+        let Some((_, cols)) = cols.split_once(": ") else {
+            continue;
+        };
+        let names: Vec<String> = cols
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect();
+        out.insert(file.to_string(), names);
+    }
+    out
+}
+
+/// Checks `path`'s header against the documented columns of `file`.
+fn check_header(path: &Path, file: &str, docs: &std::collections::BTreeMap<String, Vec<String>>) {
+    let want = docs
+        .get(file)
+        .unwrap_or_else(|| panic!("{file} is written but not in the README's results list"));
+    let mut r = csv::Reader::from_path(path).unwrap();
+    let got: Vec<String> = r.headers().unwrap().iter().map(str::to_string).collect();
+    let fixed: Vec<&String> = want.iter().filter(|c| *c != "knob_<name>").collect();
+    assert_eq!(
+        got.iter().take(fixed.len()).collect::<Vec<_>>(),
+        fixed,
+        "{}: header differs from the README",
+        path.display()
+    );
+    let extra = &got[fixed.len()..];
+    if want.iter().any(|c| c == "knob_<name>") {
+        assert!(
+            extra.iter().all(|c| c.starts_with("knob_")),
+            "{file}: {extra:?}"
+        );
+    } else {
+        assert!(extra.is_empty(), "{file}: undocumented columns {extra:?}");
+    }
+    assert!(r.records().next().is_some(), "{file} is header-only");
+}
+
+#[test]
+fn every_results_file_has_the_columns_the_readme_lists() {
+    let docs = documented_columns();
+    assert!(docs.len() >= 17, "{docs:?}");
+    let out = tempfile::tempdir().unwrap();
+    let o = |sub: &str| out.path().join(sub).to_str().unwrap().to_string();
+    let scenes = scene_dir(&["shapes.svg", "strokes.svg"], &[]);
+    let s = scenes.path().to_str().unwrap();
+    for args in [
+        vec![
+            "run",
+            "--plugin",
+            "resvg",
+            "--plugin",
+            "lyon",
+            "--assets",
+            s,
+            "--frames",
+            "3",
+            "--dry",
+            "1",
+            "--scaling-max",
+            "1000",
+            "--tess-samples",
+            "3",
+            "--out",
+            &o("run"),
+        ],
+        vec![
+            "stability",
+            "--plugin",
+            "resvg",
+            "--plugin",
+            "lyon",
+            "--out",
+            &o("stability"),
+        ],
+        vec![
+            "effects",
+            "--plugin",
+            "resvg",
+            "--rounds",
+            "1",
+            "--frames",
+            "2",
+            "--shapes",
+            "10",
+            "--out",
+            &o("effects"),
+        ],
+    ] {
+        host(&args, None).ok();
+    }
+    let corpus = root().join("../shared/corpus/resvg");
+    let base = out.path().join("baseline.csv");
+    // The second run has tests the baseline does not know: gate.csv lists them.
+    for (flag, more) in [
+        ("--save-baseline", "shapes/rect"),
+        ("--baseline", "shapes/line"),
+    ] {
+        host(
+            &[
+                "conformance",
+                "--plugin",
+                "resvg",
+                "--corpus",
+                corpus.to_str().unwrap(),
+                "--filter",
+                "shapes/rect",
+                "--filter",
+                more,
+                "--out",
+                &o("conformance"),
+                flag,
+                base.to_str().unwrap(),
+            ],
+            None,
+        )
+        .ok();
+    }
+    let compare = out.path().join("compare.csv");
+    let run = run_dirs(&out.path().join("run")).remove(0);
+    let r = host(
+        &[
+            "compare",
+            run.to_str().unwrap(),
+            run.to_str().unwrap(),
+            "--csv",
+            compare.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert_eq!(r.code(), Some(0), "{}", r.stderr());
+    check_header(&compare, "compare --csv", &docs);
+    check_header(&base, "baseline.csv", &docs);
+    let mut seen = std::collections::BTreeSet::from(["baseline.csv".to_string()]);
+    for sub in ["run", "stability", "effects", "conformance"] {
+        for dir in run_dirs(&out.path().join(sub)) {
+            for e in std::fs::read_dir(&dir).unwrap() {
+                let path = e.unwrap().path();
+                let name = path.file_name().unwrap().to_str().unwrap().to_string();
+                if name.ends_with(".csv") {
+                    check_header(&path, &name, &docs);
+                    seen.insert(name);
+                }
+            }
+        }
+    }
+    for file in docs.keys().filter(|f| f.ends_with(".csv")) {
+        assert!(
+            seen.contains(file),
+            "{file} is documented but no run wrote it: {seen:?}"
+        );
+    }
+    // A resvg-only run writes no tessellation files.
+    let only = run_dirs(&out.path().join("conformance")).remove(0);
+    for f in [
+        "tessellation.csv",
+        "scaling.csv",
+        "tolerance.csv",
+        "fits.csv",
+        "accuracy_cost.csv",
+    ] {
+        assert!(!only.join(f).exists(), "{f} in a conformance run");
+    }
+}

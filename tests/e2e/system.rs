@@ -11,7 +11,10 @@ fn row<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a serd
 }
 
 fn mae_share(r: &serde_json::Value) -> f64 {
-    r["accuracy"]["mae"].as_f64().expect("an accuracy figure") / 255.0
+    r["accuracy"]["mae_0_255"]
+        .as_f64()
+        .expect("an accuracy figure")
+        / 255.0
 }
 
 /// Whether `plugins/libvgpu_<name>.so` is built; when not, checks that `host list` names it
@@ -110,7 +113,7 @@ fn cairo_draws_the_display_list_within_resvg_s_error_or_is_named_as_not_built() 
     ] {
         let r = drawn_like_resvg(&rows, "cairo", scene, 0.002, None);
         // cairo's premultiplied BGRA is converted after the timed readback.
-        assert!(r["convert"]["n"].as_u64().unwrap() > 0, "{scene}: {r}");
+        assert!(r["convert_ns"]["n"].as_u64().unwrap() > 0, "{scene}: {r}");
     }
     let first = row(&rows, "cairo", "shapes.svg");
     assert_eq!(first["device"]["abi"], "C table v2");

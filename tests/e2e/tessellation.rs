@@ -71,7 +71,7 @@ fn tolerance_sweep_error_stays_within_tolerance() {
     for r in &rows {
         assert_eq!(r["status"], "ok", "{r}");
         let tol: f64 = r["knobs"]["tolerance"].as_str().unwrap().parse().unwrap();
-        let err = r["error"]
+        let err = r["outline_error_svg_units"]
             .as_f64()
             .unwrap_or_else(|| panic!("no error measured: {r}"));
         assert!(

@@ -95,7 +95,10 @@ fn row<'a>(rows: &'a [serde_json::Value], plugin: &str, scene: &str) -> &'a serd
 }
 
 fn mae_share(r: &serde_json::Value) -> f64 {
-    r["accuracy"]["mae"].as_f64().expect("an accuracy figure") / 255.0
+    r["accuracy"]["mae_0_255"]
+        .as_f64()
+        .expect("an accuracy figure")
+        / 255.0
 }
 
 /// Checks every drawable scene against the reference (within twice resvg's error plus a margin;
@@ -124,7 +127,7 @@ fn check_renderer(rows: &[serde_json::Value], plugin: &str, loose: &[&str]) {
             r["cold_render_ns"].as_u64().unwrap() > 0,
             "{plugin}: cold frame"
         );
-        assert_eq!(r["wet"]["n"], 3, "{plugin} / {scene}: wet frames");
+        assert_eq!(r["wet_ns"]["n"], 3, "{plugin} / {scene}: wet frames");
     }
     let status = row(rows, plugin, "unsupported.svg")["status"]
         .as_str()
@@ -243,7 +246,7 @@ fn regression_job_budget_stops_sampling_a_slow_renderer_early() {
     let r = &rows[0];
     assert_eq!(r["status"], "ok", "{r}");
     // Its cold frame alone took over a tenth of the budget: the floors are 1 dry, 3 wet.
-    assert_eq!(r["dry"]["n"], 1, "{r}");
-    assert_eq!(r["wet"]["n"], 3, "{r}");
+    assert_eq!(r["dry_ns"]["n"], 1, "{r}");
+    assert_eq!(r["wet_ns"]["n"], 3, "{r}");
     assert_eq!(r["sampling"]["wet"], "capped (time)", "{r}");
 }

@@ -30,12 +30,14 @@ pub struct ImageDiff {
     /// Pixels compared.
     pub pixels: usize,
     /// Mean absolute error per channel, 0..=255.
+    #[serde(rename = "mae_0_255", alias = "mae")]
     pub mae: f64,
     /// Peak signal-to-noise ratio in dB (infinite for identical images; JSON has no infinity,
     /// so it is written as `null` and read back as infinite).
     #[serde(deserialize_with = "null_as_infinity")]
     pub psnr: f64,
-    /// Largest difference in any channel.
+    /// Largest difference in any channel (0..=255).
+    #[serde(rename = "max_channel_0_255", alias = "max_channel")]
     pub max_channel: u8,
     /// Pixels with some channel differing by more than the threshold.
     pub differing: usize,

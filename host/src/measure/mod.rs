@@ -323,15 +323,19 @@ pub struct Row {
     /// First frame after that (ns).
     pub cold_render_ns: Option<u64>,
     /// Dry samples: `prepare` + first frame (ns).
+    #[serde(rename = "dry_ns", alias = "dry")]
     pub dry: Option<Estimate>,
     /// The `prepare` part of the dry samples (ns).
+    #[serde(rename = "prepare_ns", alias = "prepare")]
     pub prepare: Option<Estimate>,
     /// Wet samples: frames after `prepare` (ns).
+    #[serde(rename = "wet_ns", alias = "wet")]
     pub wet: Option<Estimate>,
     /// `read_pixels` (ns).
+    #[serde(rename = "readback_ns", alias = "readback")]
     pub readback: Option<Estimate>,
     /// The host's BGRA8 to RGBA8 conversion after each readback (ns); not part of `readback`.
-    #[serde(default)]
+    #[serde(default, rename = "convert_ns", alias = "convert")]
     pub convert: Option<Estimate>,
     /// Every wet frame time in order (ns).
     pub frames_ns: Vec<u64>,
@@ -348,7 +352,7 @@ pub struct Row {
     #[serde(default)]
     pub cold_ns: Option<u64>,
     /// Tessellation: timed calls (ns).
-    #[serde(default)]
+    #[serde(default, rename = "tessellate_ns", alias = "tessellate")]
     pub tessellate: Option<Estimate>,
     /// Tessellation: vertices of the output.
     #[serde(default)]
@@ -358,7 +362,7 @@ pub struct Row {
     pub triangles: Option<usize>,
     /// Tolerance sweep: the largest distance between a fill's mesh outline and its true
     /// outline, in path units.
-    #[serde(default)]
+    #[serde(default, rename = "outline_error_svg_units", alias = "error")]
     pub error: Option<f64>,
     /// Render jobs: the last frame against the reference (resvg, 4x supersampled).
     #[serde(default)]

@@ -19,7 +19,8 @@ pub struct FileReporter {
     /// Per monitor: its CSV and the channel columns of its header.
     monitors: BTreeMap<String, (csv::Writer<File>, Vec<String>)>,
     jsonl: BufWriter<File>,
-    frames: csv::Writer<File>,
+    /// `frames.csv`, opened with the first job that has wet frames.
+    frames: Option<csv::Writer<File>>,
     /// The first write error, if any: reported once at the end.
     pub error: Option<String>,
 }
@@ -39,25 +40,39 @@ impl FileReporter {
                 .append(true)
                 .open(run_dir.join("measurements.jsonl"))?,
         );
-        let mut frames = csv::Writer::from_path(run_dir.join("frames.csv"))?;
-        frames.write_record(["job", "plugin", "scene", "frame", "ns"])?;
+        // Rebuilt from the rows kept (a run with no wet frames has no frames.csv).
+        match std::fs::remove_file(run_dir.join("frames.csv")) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
         let mut me = FileReporter {
             run_dir: run_dir.to_path_buf(),
             monitors: BTreeMap::new(),
             jsonl,
-            frames,
+            frames: None,
             error: None,
         };
         for row in done {
             me.write_frames(row)?;
         }
-        me.frames.flush()?;
+        if let Some(f) = &mut me.frames {
+            f.flush()?;
+        }
         Ok(me)
     }
 
     fn write_frames(&mut self, row: &Row) -> std::io::Result<()> {
+        if row.frames_ns.is_empty() {
+            return Ok(());
+        }
+        if self.frames.is_none() {
+            let mut w = csv::Writer::from_path(self.run_dir.join("frames.csv"))?;
+            w.write_record(["job", "plugin", "scene", "frame", "frame_ns"])?;
+            self.frames = Some(w);
+        }
+        let frames = self.frames.as_mut().expect("opened above");
         for (i, ns) in row.frames_ns.iter().enumerate() {
-            self.frames.write_record([
+            frames.write_record([
                 row.label.job.0.to_string(),
                 row.label.plugin.clone(),
                 row.label.scene.clone(),
@@ -74,7 +89,10 @@ impl FileReporter {
         self.jsonl.flush()?;
         self.jsonl.get_ref().sync_data()?;
         self.write_frames(row)?;
-        self.frames.flush()
+        match &mut self.frames {
+            Some(f) => f.flush(),
+            None => Ok(()),
+        }
     }
 
     /// Appends one job's samples to `monitors/<monitor>.csv` (timestamp, job, values).

@@ -200,9 +200,8 @@ pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
         "status",
         "wet_median_ms",
         "dry_median_ms",
-        "error_mae_pct",
+        "mean_error_pct",
         "differing_pct",
-        "pareto",
     ])?;
     for r in rows
         .iter()
@@ -229,20 +228,42 @@ pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
                 .as_ref()
                 .map(|a| format!("{:.4}", a.differing_share * 100.0))
                 .unwrap_or_default(),
-            String::new(),
         ])?;
     }
+    w.flush()?;
+    // One line per setting: the means over the scenes it rendered.
+    let mut w = csv::Writer::from_path(run_dir.join("accuracy_cost_summary.csv"))?;
+    w.write_record([
+        "plugin",
+        "setting",
+        "scenes",
+        "not_run",
+        "mean_wet_median_ms",
+        "mean_dry_median_ms",
+        "mean_error_pct",
+        "differing_pct",
+        "pareto",
+        "same_as",
+    ])?;
+    let num = |v: f64, d: usize| {
+        if v.is_finite() {
+            format!("{v:.d$}")
+        } else {
+            String::new()
+        }
+    };
     for p in &points {
         w.write_record([
             p.plugin.clone(),
             p.setting.clone(),
-            "all".into(),
-            format!("{} scenes, {} not run", p.scenes, p.failed),
-            format!("{:.4}", p.wet_ms),
-            format!("{:.4}", p.dry_ms),
-            format!("{:.5}", p.error_pct),
-            format!("{:.4}", p.differing_pct),
+            p.scenes.to_string(),
+            p.failed.to_string(),
+            num(p.wet_ms, 4),
+            num(p.dry_ms, 4),
+            num(p.error_pct, 5),
+            num(p.differing_pct, 4),
             p.pareto.to_string(),
+            p.same_as.clone().unwrap_or_default(),
         ])?;
     }
     w.flush()?;

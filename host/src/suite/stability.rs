@@ -301,10 +301,10 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         "case",
         "status",
         "verdict",
-        "mae",
-        "differing_share",
+        "mean_error_pct",
+        "differing_pct",
         "area_violations",
-        "area_worst_diff",
+        "area_worst_diff_svg_units2",
         "nan_or_bad_output",
     ])?;
     let mut table: BTreeMap<String, BTreeMap<String, String>> = BTreeMap::new();
@@ -326,11 +326,11 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
             verdict.clone(),
             r.accuracy
                 .as_ref()
-                .map(|a| format!("{:.4}", a.mae))
+                .map(|a| format!("{:.5}", a.mae_fraction() * 100.0))
                 .unwrap_or_default(),
             r.accuracy
                 .as_ref()
-                .map(|a| format!("{:.5}", a.differing_share))
+                .map(|a| format!("{:.4}", a.differing_share * 100.0))
                 .unwrap_or_default(),
             r.area
                 .as_ref()
@@ -427,10 +427,10 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
                         None => "failed".into(),
                     },
                     d.as_ref()
-                        .map(|d| format!("{:.4}", d.mae))
+                        .map(|d| format!("{:.5}", d.mae_fraction() * 100.0))
                         .unwrap_or_default(),
                     d.as_ref()
-                        .map(|d| format!("{:.5}", d.differing_share))
+                        .map(|d| format!("{:.4}", d.differing_share * 100.0))
                         .unwrap_or_default(),
                     String::new(),
                     String::new(),

@@ -55,7 +55,7 @@ pub struct ConformanceArgs {
     /// out or errors).
     #[arg(long, value_name = "FILE")]
     pub baseline: Option<PathBuf>,
-    /// Write this run's verdicts as a baseline file (CSV: renderer, test, verdict).
+    /// Write this run's verdicts as a baseline file (CSV: plugin, test, verdict).
     #[arg(long, value_name = "FILE")]
     pub save_baseline: Option<PathBuf>,
     /// How many failing tests the terminal lists (worst first); every one is in
@@ -78,7 +78,11 @@ fn worst_first(outcomes: &[TestOutcome]) -> Vec<&TestOutcome> {
     v.sort_by(|a, b| {
         order(a)
             .cmp(&order(b))
-            .then(b.mae.unwrap_or(0.0).total_cmp(&a.mae.unwrap_or(0.0)))
+            .then(
+                b.mean_error_pct
+                    .unwrap_or(0.0)
+                    .total_cmp(&a.mean_error_pct.unwrap_or(0.0)),
+            )
             .then(a.test.cmp(&b.test))
     });
     v
@@ -86,12 +90,8 @@ fn worst_first(outcomes: &[TestOutcome]) -> Vec<&TestOutcome> {
 
 /// One line about a test that did not pass.
 fn failure_line(o: &TestOutcome) -> String {
-    let figures = match (o.mae, o.differing_share) {
-        (Some(mae), Some(share)) => format!(
-            "{:.2}% mean error, {:.1}% of pixels off",
-            mae / 255.0 * 100.0,
-            share * 100.0
-        ),
+    let figures = match (o.mean_error_pct, o.differing_pct) {
+        (Some(mae), Some(share)) => format!("{mae:.2}% mean error, {share:.1}% of pixels off"),
         _ => crate::report::terminal::short(&status_text(o)),
     };
     format!("{} {} [{}]: {figures}", o.plugin, o.test, o.verdict.key())
@@ -126,11 +126,11 @@ fn failures_table(failures: &[&TestOutcome]) -> comfy_table::Table {
             o.plugin.clone(),
             o.test.clone(),
             o.verdict.key().to_string(),
-            o.mae
-                .map(|m| format!("{:.3}", m / 255.0 * 100.0))
+            o.mean_error_pct
+                .map(|m| format!("{m:.3}"))
                 .unwrap_or_default(),
-            o.differing_share
-                .map(|s| format!("{:.2}", s * 100.0))
+            o.differing_pct
+                .map(|s| format!("{s:.2}"))
                 .unwrap_or_default(),
             status_text(o),
         ]);

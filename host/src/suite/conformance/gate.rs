@@ -72,8 +72,8 @@ pub fn selected(filters: &[Filter], name: &str) -> bool {
 /// The expected verdicts: (renderer, test) to verdict.
 pub type Baseline = BTreeMap<(String, String), Verdict>;
 
-/// The baseline file's header; the file is a CSV, one line per (renderer, test).
-const HEADER: [&str; 3] = ["renderer", "test", "verdict"];
+/// The baseline file's header; the file is a CSV, one line per (plugin, test).
+const HEADER: [&str; 3] = ["plugin", "test", "verdict"];
 
 /// Writes `outcomes` as a baseline file.
 pub fn save(path: &Path, outcomes: &[Outcome]) -> Result<()> {
@@ -192,10 +192,18 @@ pub fn judge(outcomes: &[Outcome], baseline: &Baseline, selected: impl Fn(&str) 
 }
 
 /// Writes `gate.csv`: every test whose verdict changed against the baseline, and every
-/// baseline test that did not run (`change`: regression, better, new or not run).
+/// baseline test that did not run (`change`: regression, better, new or not run); nothing
+/// when nothing changed.
 pub fn write_changes(path: &Path, g: &Gate) -> Result<()> {
+    if g.regressions.is_empty()
+        && g.improvements.is_empty()
+        && g.new.is_empty()
+        && g.missing.is_empty()
+    {
+        return Ok(());
+    }
     let mut w = csv::Writer::from_path(path)?;
-    w.write_record(["renderer", "test", "change", "baseline_verdict", "verdict"])?;
+    w.write_record(["plugin", "test", "change", "baseline_verdict", "verdict"])?;
     for (kind, list) in [("regression", &g.regressions), ("better", &g.improvements)] {
         for c in list {
             w.write_record([&c.plugin, &c.test, kind, c.was.key(), c.now.key()])?;
@@ -222,10 +230,10 @@ mod tests {
             category: test.split('/').next().unwrap().into(),
             verdict,
             status: "ok".into(),
-            mae: None,
-            differing: None,
-            differing_share: None,
-            max_channel: None,
+            mean_error_pct: None,
+            differing_pixels: None,
+            differing_pct: None,
+            max_channel_error_0_255: None,
         }
     }
 
@@ -303,7 +311,7 @@ mod tests {
         std::fs::write(&path, "plugin,scene\nx,y\n").unwrap();
         let e = load(&path).unwrap_err().to_string();
         assert!(e.contains("not a conformance baseline"), "{e}");
-        std::fs::write(&path, "renderer,test,verdict\nr,a.svg,great\n").unwrap();
+        std::fs::write(&path, "plugin,test,verdict\nr,a.svg,great\n").unwrap();
         let e = format!("{:#}", load(&path).unwrap_err());
         assert!(e.contains("unknown verdict \"great\""), "{e}");
     }

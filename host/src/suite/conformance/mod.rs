@@ -188,14 +188,14 @@ pub struct Outcome {
     pub verdict: Verdict,
     /// The row's status.
     pub status: String,
-    /// Mean absolute error per channel (0..255), when rendered.
-    pub mae: Option<f64>,
+    /// Mean absolute error per channel, in percent of full scale, when rendered.
+    pub mean_error_pct: Option<f64>,
     /// Pixels differing by more than 1.
-    pub differing: Option<usize>,
-    /// Their share.
-    pub differing_share: Option<f64>,
-    /// Largest channel difference.
-    pub max_channel: Option<u8>,
+    pub differing_pixels: Option<usize>,
+    /// Their share, in percent.
+    pub differing_pct: Option<f64>,
+    /// Largest channel difference (0..=255).
+    pub max_channel_error_0_255: Option<u8>,
 }
 
 /// Reads a reference image.
@@ -211,10 +211,10 @@ pub fn outcome(row: &Row, case: &TestCase, run_dir: &Path) -> Outcome {
         category: case.category.clone(),
         verdict: Verdict::Error,
         status: row.status.clone(),
-        mae: None,
-        differing: None,
-        differing_share: None,
-        max_channel: None,
+        mean_error_pct: None,
+        differing_pixels: None,
+        differing_pct: None,
+        max_channel_error_0_255: None,
     };
     o.verdict = match row.status_kind.as_str() {
         "ok" => {
@@ -226,10 +226,10 @@ pub fn outcome(row: &Row, case: &TestCase, run_dir: &Path) -> Outcome {
                 .and_then(|(out, reference)| compare(&reference, &out, 1).ok());
             match diff {
                 Some(d) => {
-                    o.mae = Some(d.mae);
-                    o.differing = Some(d.differing);
-                    o.differing_share = Some(d.differing_share);
-                    o.max_channel = Some(d.max_channel);
+                    o.mean_error_pct = Some(d.mae_fraction() * 100.0);
+                    o.differing_pixels = Some(d.differing);
+                    o.differing_pct = Some(d.differing_share * 100.0);
+                    o.max_channel_error_0_255 = Some(d.max_channel);
                     judge(&d)
                 }
                 None => Verdict::Error,
