@@ -52,10 +52,10 @@ pub use renderer::{
     RendererKind, RendererPlugin, Renderer_TO, SceneInput,
 };
 pub use scene::{
-    resolve_resource, BlendMode, ClipPath, ClipShape, Color, Command, Fill, FillRule, Filter,
-    FilterKind, FilterPrimitive, GradientStop, Image, Layer, LineCap, LineJoin, LinearGradient,
-    Mask, MaskKind, Paint, Path, Pattern, Point, RadialGradient, Rect, Scene, SpreadMode, Stroke,
-    StrokeStyle, Transform, Verb,
+    generic_family_fallbacks, missing_generic_families, resolve_resource, BlendMode, ClipPath,
+    ClipShape, Color, Command, Fill, FillRule, Filter, FilterKind, FilterPrimitive, GradientStop,
+    Image, Layer, LineCap, LineJoin, LinearGradient, Mask, MaskKind, Paint, Path, Pattern, Point,
+    RadialGradient, Rect, Scene, SpreadMode, Stroke, StrokeStyle, Transform, Verb,
 };
 pub use tessellator::{
     GuardedTessellator, Mesh, Tessellation, Tessellator, TessellatorBox, TessellatorInfo,

@@ -632,3 +632,80 @@ impl Scene {
         resolve_resource(href, std::path::Path::new(self.base_dir.as_str()), &roots)
     }
 }
+
+/// Installed font families to use for a CSS generic family (`serif`, `sans-serif`,
+/// `monospace`, `cursive`, `fantasy`) when the one a font library maps it to by default
+/// (fontdb: Times New Roman, Arial, Courier New, Comic Sans MS, Impact) is not installed, as on
+/// most Linux systems: the first of these that is installed. Without it, text in
+/// `font-family="sans-serif"` silently disappears.
+pub fn generic_family_fallbacks(generic: &str) -> &'static [&'static str] {
+    const SANS: &[&str] = &[
+        "DejaVu Sans",
+        "Liberation Sans",
+        "Noto Sans",
+        "FreeSans",
+        "Cantarell",
+    ];
+    match generic {
+        "serif" => &[
+            "DejaVu Serif",
+            "Liberation Serif",
+            "Noto Serif",
+            "FreeSerif",
+        ],
+        "monospace" => &[
+            "DejaVu Sans Mono",
+            "Liberation Mono",
+            "Noto Sans Mono",
+            "Noto Mono",
+            "FreeMono",
+        ],
+        "sans-serif" | "cursive" | "fantasy" => SANS,
+        _ => &[],
+    }
+}
+
+/// The generic families to remap: for each CSS generic family whose current font
+/// (`current(generic)`) is not installed (`installed(family)`), the first installed
+/// [`generic_family_fallbacks`] entry, as `(generic, family)` pairs.
+pub fn missing_generic_families(
+    current: impl Fn(&str) -> String,
+    installed: impl Fn(&str) -> bool,
+) -> Vec<(&'static str, &'static str)> {
+    ["serif", "sans-serif", "monospace", "cursive", "fantasy"]
+        .into_iter()
+        .filter(|g| !installed(&current(g)))
+        .filter_map(|g| {
+            generic_family_fallbacks(g)
+                .iter()
+                .find(|f| installed(f))
+                .map(|f| (g, *f))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod generic_family_tests {
+    #[test]
+    fn missing_defaults_fall_back_to_installed_families() {
+        let installed =
+            |f: &str| matches!(f, "DejaVu Sans" | "Liberation Mono" | "Times New Roman");
+        let current = |g: &str| match g {
+            "serif" => "Times New Roman".to_string(),
+            "sans-serif" => "Arial".into(),
+            "monospace" => "Courier New".into(),
+            _ => "Impact".into(),
+        };
+        let m = super::missing_generic_families(current, installed);
+        assert_eq!(
+            m,
+            [
+                ("sans-serif", "DejaVu Sans"),
+                ("monospace", "Liberation Mono"),
+                ("cursive", "DejaVu Sans"),
+                ("fantasy", "DejaVu Sans")
+            ],
+            "serif is installed and kept"
+        );
+    }
+}

@@ -118,8 +118,8 @@ fn a_baseline_gates_the_build_and_names_the_test_that_regressed() {
     let diff = crate::support::read_png(&last.join("images/resvg/shapes__square.diff.png"));
     assert_eq!(
         (diff.width, diff.height),
-        (60, 20),
-        "reference | mask | output"
+        (80, 20),
+        "reference | mask | heat | output"
     );
     let html = std::fs::read_to_string(last.join("report.html")).unwrap();
     assert!(html.contains("vgpu-bench conformance"), "{html}");

@@ -332,7 +332,11 @@ fn render_writes_one_frame_and_with_diff_the_reference_and_the_error() {
         "{out}"
     );
     let strip = crate::support::read_png(&dir.path().join("out/shapes.diff.png"));
-    assert_eq!(strip.width, img.width * 3, "reference | diff | output");
+    assert_eq!(
+        strip.width,
+        img.width * 4,
+        "reference | mask | heat | output"
+    );
     let reference = crate::support::read_png(&dir.path().join("out/shapes.reference.png"));
     assert_eq!((reference.width, reference.height), (img.width, img.height));
 

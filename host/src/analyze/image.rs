@@ -196,12 +196,41 @@ fn visibly_off(reference: &Rgba, out: &Rgba) -> usize {
     large
 }
 
-/// Reference, diff mask (red where a pixel differs by more than `threshold`, grey where it
-/// differs less, white where equal) and output, side by side.
+/// The heat map's colour for an error of `t` of its scale (0..=1): white at 0, then yellow,
+/// orange and red to dark red at the scale's top (ColorBrewer's YlOrRd).
+pub fn heat_colour(t: f64) -> [u8; 4] {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [255.0, 255.0, 255.0]),
+        (0.25, [255.0, 237.0, 160.0]),
+        (0.5, [254.0, 178.0, 76.0]),
+        (0.75, [240.0, 59.0, 32.0]),
+        (1.0, [128.0, 0.0, 38.0]),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let k = STOPS
+        .iter()
+        .rposition(|s| s.0 <= t)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
+    let (t0, c0) = STOPS[k];
+    let (t1, c1) = STOPS[k + 1];
+    let f = (t - t0) / (t1 - t0);
+    let c = |i: usize| (c0[i] + (c1[i] - c0[i]) * f).round() as u8;
+    [c(0), c(1), c(2), 255]
+}
+
+/// Reference | mask (red where a pixel differs by more than `threshold`, grey where it
+/// differs less, white where equal) | heat map of each pixel's largest channel difference,
+/// scaled so that the image's largest difference is the map's top ([`heat_colour`]; the
+/// scale is [`ImageDiff::max_channel`]) | output, side by side. The mask says where pixels
+/// differ at all; the heat map says by how much, so anti-aliased edges a level or two off
+/// show as the faint outline they are.
 pub fn diff_image(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<Rgba, CompareError> {
-    compare(reference, out, threshold)?;
+    let d = compare(reference, out, threshold)?;
+    let scale = f64::from(d.max_channel.max(1));
     let (w, h) = (reference.width as usize, reference.height as usize);
-    let mut data = vec![0u8; w * 3 * h * 4];
+    const PANELS: usize = 4;
+    let mut data = vec![0u8; w * PANELS * h * 4];
     for y in 0..h {
         for x in 0..w {
             let i = (y * w + x) * 4;
@@ -215,14 +244,16 @@ pub fn diff_image(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<Rgba, C
             } else {
                 [255, 255, 255, 255]
             };
-            let row = y * w * 3;
-            data[(row + x) * 4..(row + x) * 4 + 4].copy_from_slice(a);
-            data[(row + w + x) * 4..(row + w + x) * 4 + 4].copy_from_slice(&mask);
-            data[(row + 2 * w + x) * 4..(row + 2 * w + x) * 4 + 4].copy_from_slice(b);
+            let heat = heat_colour(f64::from(worst) / scale);
+            let row = y * w * PANELS;
+            for (panel, px) in [a, &mask[..], &heat[..], b].into_iter().enumerate() {
+                let at = (row + panel * w + x) * 4;
+                data[at..at + 4].copy_from_slice(px);
+            }
         }
     }
     Ok(Rgba {
-        width: reference.width * 3,
+        width: reference.width * PANELS as u32,
         height: reference.height,
         data,
     })
@@ -274,12 +305,24 @@ mod tests {
             "not more than the threshold"
         );
         let picture = diff_image(&a, &b, 1).unwrap();
-        assert_eq!((picture.width, picture.height), (12, 4));
+        assert_eq!((picture.width, picture.height), (16, 4), "four panels");
         assert_eq!(
             &picture.data[16..20],
             &[255, 0, 0, 255],
             "the differing pixel is red in the mask"
         );
+        assert_eq!(
+            &picture.data[32..36],
+            &heat_colour(1.0),
+            "and the top of the heat map: it is the largest difference"
+        );
+        assert_eq!(
+            &picture.data[36..40],
+            &[255, 255, 255, 255],
+            "equal is white"
+        );
+        assert_eq!(heat_colour(0.0), [255, 255, 255, 255]);
+        assert_eq!(heat_colour(0.5), [254, 178, 76, 255]);
     }
 
     #[test]

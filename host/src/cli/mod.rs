@@ -237,6 +237,9 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
         Commands::Report(args) => {
             let info = RunInfo::read(&args.run_dir)?;
             let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;
+            // The plots that come from the rows alone are drawn again too.
+            crate::report::charts::write_run_charts(&args.run_dir, &rows)
+                .with_context(|| format!("cannot write {}/plots", args.run_dir.display()))?;
             let path = crate::report::html::write_report(&args.run_dir, &info, &rows)
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;
             crate::outln!("report: {}", path.display());

@@ -169,7 +169,7 @@ impl FileReporter {
     }
 }
 
-/// Writes `images/<plugin>/<scene>.diff.png` (reference | diff mask | output) for the `n`
+/// Writes `images/<plugin>/<scene>.diff.png` (reference | mask | heat | output) for the `n`
 /// render jobs of each plugin with the largest mean error against the reference.
 pub fn write_worst_diffs(run_dir: &Path, rows: &[Row], n: usize) -> std::io::Result<()> {
     let mut by_plugin: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
@@ -261,6 +261,8 @@ impl Reporter for FileReporter {
                 let r = write_sweep(&self.run_dir, rows);
                 self.note(r);
                 let r = write_tessellation_csvs(&self.run_dir, rows);
+                self.note(r);
+                let r = crate::report::charts::write_run_charts(&self.run_dir, rows);
                 self.note(r);
             }
             _ => {}

@@ -68,7 +68,9 @@ h1{font-size:1.5em}h2{font-size:1.2em;margin-top:2em;border-bottom:1px solid #cc
 table{border-collapse:collapse;margin:.5em 0}th,td{border:1px solid #ddd;padding:2px 6px;\
 text-align:left;font-variant-numeric:tabular-nums}th{background:#f4f4f4}\
 .kv th{width:12em}figure{display:inline-block;margin:.5em;vertical-align:top}\
-figure.out img{width:384px}figure.diff img{width:1152px}summary{cursor:pointer}\
+figure.out img{width:384px}figure.diff img{width:1536px}summary{cursor:pointer}\
+.heat{display:inline-block;width:8em;height:.8em;vertical-align:middle;border:1px solid #999;\
+background:linear-gradient(90deg,#fff,#ffeda0 25%,#feb24c 50%,#f03b20 75%,#800026)}\
 figure img{max-width:100%;border:1px solid #ddd;background:\
 repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
 figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;height:auto}\
@@ -201,14 +203,16 @@ impl Page {
         self
     }
 
-    /// A PNG, embedded, with its caption; `wide` for a reference | diff | output strip.
-    pub fn figure(&mut self, png: &Path, caption: &str, wide: bool) -> &mut Page {
+    /// A PNG, embedded, with its caption; `wide` for a reference | mask | heat | output
+    /// strip, whose heat map runs from 0 to `heat_max` levels (drawn as a scale bar).
+    pub fn figure(&mut self, png: &Path, caption: &str, heat_max: Option<u8>) -> &mut Page {
         if let Some(uri) = png_data_uri(png) {
             let _ = writeln!(
                 self.h,
-                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{c}\"><figcaption>{c}</figcaption></figure>",
-                class = if wide { "diff" } else { "out" },
-                c = esc(caption)
+                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{c}\"><figcaption>{c}{scale}</figcaption></figure>",
+                class = if heat_max.is_some() { "diff" } else { "out" },
+                c = esc(caption),
+                scale = heat_max.map(heat_scale).unwrap_or_default()
             );
         }
         self
@@ -221,6 +225,25 @@ impl Page {
         std::fs::write(&path, &self.h)?;
         Ok(path)
     }
+}
+
+/// What the four panels of a diff strip are.
+pub const DIFF_LEGEND: &str = "reference | mask (red: a channel more than 1 off, grey: less, white: equal) | heat map of each pixel's largest channel difference (white: none, to dark red: the image's largest) | output";
+
+/// A diff strip's heat scale bar, as HTML: 0 to `max` levels of 255.
+fn heat_scale(max: u8) -> String {
+    format!("<br>heat: 0 <span class=\"heat\"></span> {max} of 255")
+}
+
+/// A diff's figures, for a caption.
+pub fn diff_figures(a: &crate::analyze::image::ImageDiff) -> String {
+    format!(
+        "{:.3}% mean error, {:.2}% of pixels more than 1 off, {:.3}% visibly off, largest difference {}",
+        a.mae_fraction() * 100.0,
+        a.differing_share * 100.0,
+        a.large_share() * 100.0,
+        a.max_channel
+    )
 }
 
 /// The plots under `run_dir/plots`, inline (empty when there are none).
@@ -319,9 +342,12 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         .filter(|r| r.label.suite == crate::measure::Suite::Render && r.image.is_some())
         .collect();
     if !images.is_empty() {
-        h += "<h2>Images</h2>\n<p>The last frame of each render job; where the host wrote one, \
-              the diff against the reference (reference | red: a channel more than 1 off, grey: \
-              less | output) instead.</p>\n";
+        let _ = writeln!(
+            h,
+            "<h2>Images</h2>\n<p>The last frame of each render job; where the host wrote one, \
+             the diff against the reference instead: {}.</p>",
+            esc(DIFF_LEGEND)
+        );
         for r in images {
             let rel = r.image.as_deref().expect("filtered");
             let out = run_dir.join(rel);
@@ -337,11 +363,15 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
             let error = r
                 .accuracy
                 .as_ref()
-                .map(|a| format!(", {:.3}% mean error", a.mae_fraction() * 100.0))
+                .map(|a| format!(": {}", diff_figures(a)))
                 .unwrap_or_default();
+            let scale = match (&r.accuracy, class) {
+                (Some(a), "diff") => heat_scale(a.max_channel),
+                _ => String::new(),
+            };
             let _ = writeln!(
                 h,
-                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{alt}\"><figcaption>{alt}{error}</figcaption></figure>",
+                "<figure class=\"{class}\"><img src=\"{uri}\" alt=\"{alt}\"><figcaption>{alt}{error}{scale}</figcaption></figure>",
                 alt = esc(&format!("{} / {}", r.label.plugin, r.label.scene)),
                 error = esc(&error)
             );

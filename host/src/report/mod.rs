@@ -20,6 +20,7 @@ pub mod terminal;
 pub mod html;
 
 pub mod plot;
+pub mod charts;
 
 pub mod compare;
 

@@ -141,6 +141,15 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
         .cloned()
         .collect();
     if !render.is_empty() {
+        let renderers: std::collections::BTreeSet<&str> =
+            render.iter().map(|r| r.label.plugin.as_str()).collect();
+        if renderers.len() > 1 {
+            add(
+                "Summary",
+                "per scene: the fastest renderer whose frame is right (a wrong image is never the fastest), and the most accurate",
+                crate::report::charts::summary_table(&render),
+            );
+        }
         add("Render suite", "", summary_table(&render));
     }
     let has = |suite: crate::measure::Suite| rows.iter().any(|r| r.label.suite == suite);

@@ -97,7 +97,34 @@ pub fn font_database(options: &SceneOptions) -> Arc<usvg::fontdb::Database> {
         db.load_fonts_dir(dir);
     }
     set_generic_families(&mut db, &options.generic_families);
+    fill_missing_generics(&mut db);
     Arc::new(db)
+}
+
+/// Maps each CSS generic family whose font is not installed (fontdb's defaults are Arial,
+/// Times New Roman, ...: absent on most Linux systems, where text would silently vanish) to
+/// an installed one ([`api::generic_family_fallbacks`]).
+pub fn fill_missing_generics(db: &mut usvg::fontdb::Database) {
+    use usvg::fontdb::Family;
+    let family = |g: &str| match g {
+        "serif" => Family::Serif,
+        "sans-serif" => Family::SansSerif,
+        "monospace" => Family::Monospace,
+        "cursive" => Family::Cursive,
+        _ => Family::Fantasy,
+    };
+    let remap = api::missing_generic_families(
+        |g| db.family_name(&family(g)).to_string(),
+        |f| {
+            db.faces()
+                .any(|face| face.families.iter().any(|(n, _)| n == f))
+        },
+    );
+    let pairs: Vec<(String, String)> = remap
+        .into_iter()
+        .map(|(g, f)| (g.to_string(), f.to_string()))
+        .collect();
+    set_generic_families(db, &pairs);
 }
 
 /// A loaded and lowered scene.

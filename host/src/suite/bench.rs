@@ -43,6 +43,7 @@ fn direct_round(
 ) -> Result<f64> {
     let mut db = usvg::fontdb::Database::new();
     db.load_system_fonts();
+    crate::scene::fill_missing_generics(&mut db);
     let opt = usvg::Options {
         resources_dir: Some(base.to_path_buf()),
         fontdb: std::sync::Arc::new(db),

@@ -31,8 +31,8 @@ pub struct RenderArgs {
     /// Set a knob of the renderer (repeatable).
     #[arg(long = "knob", value_name = "NAME=VALUE", value_parser = parse_knob)]
     pub knobs: Vec<(String, String)>,
-    /// Also write the 4x supersampled reference (`OUT.reference.png`) and reference | diff |
-    /// output (`OUT.diff.png`), and print the error figures.
+    /// Also write the 4x supersampled reference (`OUT.reference.png`) and reference | mask |
+    /// heat map | output (`OUT.diff.png`), and print the error figures.
     #[arg(long)]
     pub diff: bool,
     /// Folder of fonts for text (repeatable).
@@ -179,9 +179,11 @@ pub fn run(plugin_args: &PluginArgs, args: &RenderArgs) -> Result<()> {
             d.psnr
         );
         crate::outln!(
-            "{}: the reference; {}: reference | red: a channel more than 1 off, grey: less | output",
+            "{}: the reference; {}: {} (heat scale 0 to {} levels)",
             ref_out.display(),
-            diff_out.display()
+            diff_out.display(),
+            crate::report::html::DIFF_LEGEND,
+            d.max_channel
         );
     }
     Ok(())

@@ -49,15 +49,35 @@ fn font_database(options: &InitOptions) -> Arc<usvg::fontdb::Database> {
     for dir in options.font_dirs.iter() {
         db.load_fonts_dir(dir.as_str());
     }
+    let set = |db: &mut usvg::fontdb::Database, generic: &str, family: &str| match generic {
+        "serif" => db.set_serif_family(family),
+        "sans-serif" => db.set_sans_serif_family(family),
+        "cursive" => db.set_cursive_family(family),
+        "fantasy" => db.set_fantasy_family(family),
+        "monospace" => db.set_monospace_family(family),
+        _ => {}
+    };
     for (generic, family) in &key.2 {
-        match generic.as_str() {
-            "serif" => db.set_serif_family(family.as_str()),
-            "sans-serif" => db.set_sans_serif_family(family.as_str()),
-            "cursive" => db.set_cursive_family(family.as_str()),
-            "fantasy" => db.set_fantasy_family(family.as_str()),
-            "monospace" => db.set_monospace_family(family.as_str()),
-            _ => {}
-        }
+        set(&mut db, generic, family);
+    }
+    // A generic family whose default font is not installed (Arial on Linux) gets one that
+    // is, as the host's own font database does: else its text vanishes.
+    let generic = |g: &str| match g {
+        "serif" => usvg::fontdb::Family::Serif,
+        "sans-serif" => usvg::fontdb::Family::SansSerif,
+        "monospace" => usvg::fontdb::Family::Monospace,
+        "cursive" => usvg::fontdb::Family::Cursive,
+        _ => usvg::fontdb::Family::Fantasy,
+    };
+    let remap = vgpu_plugin_api::missing_generic_families(
+        |g| db.family_name(&generic(g)).to_string(),
+        |f| {
+            db.faces()
+                .any(|face| face.families.iter().any(|(n, _)| n == f))
+        },
+    );
+    for (g, f) in remap {
+        set(&mut db, g, f);
     }
     let db = Arc::new(db);
     cache.push((key, db.clone()));

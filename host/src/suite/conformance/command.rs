@@ -138,7 +138,7 @@ fn failures_table(failures: &[&TestOutcome]) -> comfy_table::Table {
     t
 }
 
-/// Writes `images/<renderer>/<test>.diff.png` (reference | mask | output) beside each failed
+/// Writes `images/<renderer>/<test>.diff.png` (reference | mask | heat | output) beside each failed
 /// test's output; returns how many were written.
 fn write_failure_images(
     rows: &[crate::measure::Row],
@@ -511,9 +511,10 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
             .collect();
         const MAX_FIGURES: usize = 60;
         if !shown.is_empty() {
-            page.heading("Failed tests: reference | diff | output")
+            page.heading("Failed tests: reference | mask | heat | output")
                 .text(&format!(
-                    "red: a channel more than 1 off, grey: less; the {} worst of {} failed tests{}",
+                    "{}; the {} worst of {} failed tests{}",
+                    crate::report::html::DIFF_LEGEND,
                     shown.len().min(MAX_FIGURES),
                     shown.len(),
                     if shown.len() > MAX_FIGURES {
@@ -527,7 +528,11 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
                     .join("images")
                     .join(&o.plugin)
                     .join(format!("{}.diff.png", crate::scene::file_stem(&o.test)));
-                page.figure(&diff, &failure_line(o), true);
+                page.figure(
+                    &diff,
+                    &failure_line(o),
+                    Some(o.max_channel_error_0_255.unwrap_or(0)),
+                );
             }
         }
     }

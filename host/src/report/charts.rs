@@ -1,0 +1,469 @@
+//! The run's result plots beside the accuracy-cost one: `plots/render_times.svg` (each
+//! scene's wet medians per renderer, with their intervals and wrong images marked) and
+//! `plots/scaling.svg` (tessellation time against primitive count, log-log, measured points
+//! with their intervals and the fitted lines, the thesis' lines beside), and the run summary
+//! (per scene, the fastest renderer whose frame is right).
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use plotters::coord::combinators::BindKeyPoints;
+use plotters::prelude::*;
+
+use crate::analyze::fit::{scaling_fits, THESIS_FITS};
+use crate::measure::{Row, Suite};
+use crate::report::csvfiles::scaling_points;
+
+/// Ten distinguishable colours (Tableau 10), one per renderer or series.
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// 1-2-5 ticks over `lo..hi`, denser when that gives fewer than three.
+fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let ticks = |m: &[f64]| -> Vec<f64> {
+        let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
+        (e0..=e1)
+            .flat_map(|e| m.iter().map(move |v| v * 10f64.powi(e)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
+    };
+    let coarse = ticks(&[1.0, 2.0, 5.0]);
+    if coarse.len() >= 3 {
+        coarse
+    } else {
+        ticks(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
+    }
+}
+
+/// A tick label with enough digits to tell the ticks apart.
+fn tick_label(v: &f64) -> String {
+    if *v >= 1000.0 {
+        format!("{:.0}", v)
+    } else {
+        let digits = (1 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
+/// One renderer's figure on one scene.
+#[derive(Clone, Debug)]
+pub struct RenderPoint {
+    /// Renderer.
+    pub plugin: String,
+    /// Wet median and its 95% interval (ms).
+    pub median_ms: f64,
+    /// Interval low.
+    pub low_ms: f64,
+    /// Interval high.
+    pub high_ms: f64,
+    /// Its frame is wrong (visibly off the reference).
+    pub wrong: bool,
+    /// Measured under interference.
+    pub noisy: bool,
+}
+
+/// The render rows' wet medians per scene, renderers in name order.
+pub fn render_points(rows: &[Row]) -> BTreeMap<String, Vec<RenderPoint>> {
+    let mut out: BTreeMap<String, Vec<RenderPoint>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == Suite::Render && r.is_ok())
+    {
+        let Some(w) = &r.wet else { continue };
+        out.entry(r.label.scene.clone())
+            .or_default()
+            .push(RenderPoint {
+                plugin: r.label.plugin.clone(),
+                median_ms: w.median / 1e6,
+                low_ms: w.median_ci_low / 1e6,
+                high_ms: w.median_ci_high / 1e6,
+                wrong: r.wrong_image().is_some(),
+                noisy: r.noisy.is_some(),
+            });
+    }
+    for v in out.values_mut() {
+        v.sort_by(|a, b| a.plugin.cmp(&b.plugin));
+    }
+    out
+}
+
+/// Writes `plots/render_times.svg`: one band per scene, one dot per renderer at its wet
+/// median with its 95% interval as whiskers, log time axis; a wrong image is a hollow dot
+/// with a cross, never mistaken for a fast one. Nothing when no render row was measured.
+pub fn render_times_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
+    let scenes = render_points(rows);
+    if scenes.is_empty() {
+        return Ok(false);
+    }
+    let mut plugins: Vec<String> = scenes
+        .values()
+        .flat_map(|v| v.iter().map(|p| p.plugin.clone()))
+        .collect();
+    plugins.sort();
+    plugins.dedup();
+    let colour =
+        |p: &str| PALETTE[plugins.iter().position(|x| x == p).unwrap_or(0) % PALETTE.len()];
+    let per = plugins.len();
+    let slots = scenes.len() * (per + 1);
+    let (lo, hi) = scenes
+        .values()
+        .flatten()
+        .fold((f64::MAX, f64::MIN), |(lo, hi), p| {
+            (lo.min(p.low_ms.max(1e-4)), hi.max(p.high_ms.max(1e-4)))
+        });
+    let (lo, hi) = (lo * 0.7, hi * 1.4);
+    let height = (110 + slots * 13).max(260) as u32;
+    let root = SVGBackend::new(path, (1000, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let names: Vec<String> = scenes.keys().cloned().collect();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "wet frame median per scene and renderer (95% interval; hollow with a cross: wrong image)",
+            ("sans-serif", 16),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(190)
+        .build_cartesian_2d(
+            (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)),
+            0.0..slots as f64,
+        )
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .y_labels(slots * 2)
+        .y_label_formatter(&|y| {
+            // The scene's name at the middle of its band.
+            let slot = y.round() as usize;
+            let band = slot / (per + 1);
+            let mid = (per as f64 / 2.0).floor() as usize;
+            if slot % (per + 1) == mid && (y - y.round()).abs() < 1e-9 {
+                names
+                    .get(names.len().saturating_sub(1 + band))
+                    .cloned()
+                    .unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .x_label_formatter(&tick_label)
+        .x_desc("ms (log scale)")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (pi, plugin) in plugins.iter().enumerate() {
+        let c = colour(plugin);
+        let mut pts = Vec::new();
+        for (si, name) in names.iter().enumerate() {
+            let band = names.len() - 1 - si;
+            if let Some(p) = scenes[name].iter().find(|p| &p.plugin == plugin) {
+                pts.push(((band * (per + 1) + pi) as f64 + 0.5, p.clone()));
+            }
+        }
+        chart
+            .draw_series(pts.iter().map(|(y, p)| {
+                PathElement::new(
+                    vec![(p.low_ms.max(lo), *y), (p.high_ms.min(hi), *y)],
+                    c.stroke_width(2),
+                )
+            }))
+            .map_err(|e| e.to_string())?
+            .label(plugin.clone())
+            .legend(move |(x, y)| Circle::new((x + 6, y), 4, c.filled()));
+        chart
+            .draw_series(pts.iter().map(|(y, p)| {
+                let style = if p.wrong {
+                    c.stroke_width(2)
+                } else {
+                    c.filled()
+                };
+                Circle::new((p.median_ms, *y), 4, style)
+            }))
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(
+                pts.iter()
+                    .filter(|(_, p)| p.wrong)
+                    .map(|(y, p)| Cross::new((p.median_ms, *y), 6, BLACK.stroke_width(2))),
+            )
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .border_style(BLACK)
+        .background_style(WHITE.mix(0.9))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())?;
+    Ok(true)
+}
+
+/// A measured scaling point: primitive count, then the median and its 95% interval (ms).
+type Measured = (f64, f64, f64, f64);
+
+/// Writes `plots/scaling.svg`: per tessellator, one panel for the generator's random layout
+/// and one for the thesis' layout; time against primitive count, log-log; each primitive's
+/// measured medians with their 95% intervals and its fitted lines (up to and from 1,000
+/// primitives, each over its own range), with the slopes and r² in the legend; the thesis' own lines dashed beside its primitives. Nothing
+/// without scaling rows.
+pub fn scaling_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
+    let fits = scaling_fits(&scaling_points(rows));
+    // (plugin, primitive) -> (n, median, low, high) in ms.
+    let mut series: BTreeMap<(String, String), Vec<Measured>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == Suite::Scaling && r.is_ok())
+    {
+        let (Some(p), Some(n), Some(t)) = (&r.label.primitive, r.label.primitives, &r.tessellate)
+        else {
+            continue;
+        };
+        series
+            .entry((r.label.plugin.clone(), p.clone()))
+            .or_default()
+            .push((
+                n as f64,
+                t.median / 1e6,
+                t.median_ci_low / 1e6,
+                t.median_ci_high / 1e6,
+            ));
+    }
+    if series.is_empty() {
+        return Ok(false);
+    }
+    for v in series.values_mut() {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    let mut panels: Vec<(String, bool)> = series
+        .keys()
+        .map(|(plugin, prim)| (plugin.clone(), prim.starts_with("thesis-")))
+        .collect();
+    panels.sort();
+    panels.dedup();
+    let panel_h = 440u32;
+    let root = SVGBackend::new(path, (1000, panel_h * panels.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let areas = root.split_evenly((panels.len(), 1));
+    for ((plugin, thesis), area) in panels.iter().zip(areas) {
+        let mine: Vec<(&String, &Vec<Measured>)> = series
+            .iter()
+            .filter(|((p, prim), _)| p == plugin && prim.starts_with("thesis-") == *thesis)
+            .map(|((_, prim), v)| (prim, v))
+            .collect();
+        let all = mine.iter().flat_map(|(_, v)| v.iter());
+        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for &(n, _, lo, hi) in all {
+            x0 = x0.min(n);
+            x1 = x1.max(n);
+            y0 = y0.min(lo.max(1e-4));
+            y1 = y1.max(hi.max(1e-4));
+        }
+        let (x0, x1, y0, y1) = (x0 * 0.8, x1 * 1.25, y0 * 0.7, y1 * 1.4);
+        let mut chart = ChartBuilder::on(&area)
+            .caption(
+                format!(
+                    "{plugin}: tessellation time against primitive count, {} layout (lines: fits up to and from 1k{})",
+                    if *thesis { "the thesis'" } else { "random" },
+                    if *thesis { "; dashed: the thesis' fits" } else { "" }
+                ),
+                ("sans-serif", 15),
+            )
+            .margin(12)
+            .x_label_area_size(36)
+            .y_label_area_size(60)
+            .build_cartesian_2d(
+                (x0..x1).log_scale().with_key_points(log_ticks(x0, x1)),
+                (y0..y1).log_scale().with_key_points(log_ticks(y0, y1)),
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
+            .x_desc("primitives")
+            .y_desc("median time (ms)")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (prim, pts)) in mine.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            let fit = |series: &str| {
+                fits.iter().find(|f| {
+                    &f.plugin == plugin
+                        && &&f.primitive == prim
+                        && f.series == series
+                        && f.x == "primitives"
+                })
+            };
+            let (low, high) = (fit("low"), fit("high"));
+            let label = match (low, high) {
+                (Some(l), Some(h)) => format!(
+                    "{prim}: {:.3} µs/primitive from 1k (r² {:.3}), {:.3} up to 1k (r² {:.3})",
+                    h.fit.slope * 1e3,
+                    h.fit.r2,
+                    l.fit.slope * 1e3,
+                    l.fit.r2
+                ),
+                (Some(f), None) | (None, Some(f)) => format!(
+                    "{prim}: {:.3} µs/primitive (r² {:.3})",
+                    f.fit.slope * 1e3,
+                    f.fit.r2
+                ),
+                (None, None) => prim.to_string(),
+            };
+            chart
+                .draw_series(pts.iter().map(|&(n, _, lo, hi)| {
+                    PathElement::new(vec![(n, lo.max(y0)), (n, hi.min(y1))], c.stroke_width(1))
+                }))
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&(n, m, _, _)| Circle::new((n, m), 3, c.filled())),
+                )
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            // Each fit is drawn over the counts it was fitted to: the low series up to 1,000
+            // primitives, the high one from there (a line with an intercept is a curve on
+            // log-log axes, and says nothing outside its range).
+            let (n_min, n_max) = (pts[0].0, pts[pts.len() - 1].0);
+            let line = |slope: f64, intercept: f64, from: f64, to: f64| -> Vec<(f64, f64)> {
+                (0..=40)
+                    .map(|k| from * (to / from).powf(k as f64 / 40.0))
+                    .map(|n| (n, slope * n + intercept))
+                    .filter(|(_, y)| *y >= y0 && *y <= y1)
+                    .collect()
+            };
+            for (f, from, to) in [
+                (low, n_min, n_max.min(1000.0)),
+                (high, n_min.max(1000.0), n_max),
+            ] {
+                if let (Some(f), true) = (f, to > from) {
+                    chart
+                        .draw_series(LineSeries::new(
+                            line(f.fit.slope, f.fit.intercept, from, to),
+                            c.stroke_width(2),
+                        ))
+                        .map_err(|e| e.to_string())?;
+                }
+            }
+            let bare = prim.trim_start_matches("thesis-");
+            if let (true, Some(t)) = (*thesis, THESIS_FITS.iter().find(|t| t.0 == bare)) {
+                chart
+                    .draw_series(DashedLineSeries::new(
+                        line(t.1, t.2, n_min.max(1000.0), n_max),
+                        6,
+                        4,
+                        c.mix(0.7).stroke_width(1),
+                    ))
+                    .map_err(|e| e.to_string())?
+                    .label(format!(
+                        "thesis {bare}: {:.2} µs/primitive, r² {:.3}",
+                        t.1 * 1e3,
+                        t.3
+                    ))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 6, y)], c.mix(0.7).stroke_width(1))
+                    });
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .border_style(BLACK)
+            .background_style(WHITE.mix(0.9))
+            .label_font(("sans-serif", 11))
+            .draw()
+            .map_err(|e| e.to_string())?;
+    }
+    root.present().map_err(|e| e.to_string())?;
+    Ok(true)
+}
+
+/// Writes the run's result plots into `run_dir/plots`.
+pub fn write_run_charts(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
+    let dir = run_dir.join("plots");
+    std::fs::create_dir_all(&dir)?;
+    render_times_chart(&dir.join("render_times.svg"), rows).map_err(std::io::Error::other)?;
+    scaling_chart(&dir.join("scaling.svg"), rows).map_err(std::io::Error::other)?;
+    Ok(())
+}
+
+/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
+/// median with its interval, the most accurate renderer and its mean error, and the renderers
+/// that drew a wrong image.
+pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = crate::report::terminal::table(&[
+        "scene",
+        "fastest right frame",
+        "wet median ms (95% CI)",
+        "most accurate",
+        "mean error %",
+        "wrong image",
+    ]);
+    let mut by_scene: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == Suite::Render && r.is_ok())
+    {
+        by_scene.entry(&r.label.scene).or_default().push(r);
+    }
+    for (scene, rs) in by_scene {
+        let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
+        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
+            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
+            m(a).total_cmp(&m(b))
+        });
+        let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
+            let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
+            e(a).total_cmp(&e(b))
+        });
+        let wrong: Vec<&str> = rs
+            .iter()
+            .filter(|r| r.wrong_image().is_some())
+            .map(|r| r.label.plugin.as_str())
+            .collect();
+        t.add_row([
+            scene.to_string(),
+            fastest
+                .map(|r| {
+                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
+                    format!("{}{noisy}", r.label.plugin)
+                })
+                .unwrap_or_else(|| "-".into()),
+            fastest
+                .and_then(|r| r.wet.as_ref())
+                .map(|w| {
+                    format!(
+                        "{:.3} ({:.3}..{:.3})",
+                        w.median / 1e6,
+                        w.median_ci_low / 1e6,
+                        w.median_ci_high / 1e6
+                    )
+                })
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .map(|r| r.label.plugin.clone())
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .and_then(|r| r.accuracy.as_ref())
+                .map(|a| format!("{:.3}", a.mae_fraction() * 100.0))
+                .unwrap_or_else(|| "-".into()),
+            wrong.join(", "),
+        ]);
+    }
+    t
+}
