@@ -390,6 +390,10 @@ pub struct Row {
     /// A hash of the last frame's pixels (sweeps see settings that render the same).
     #[serde(default)]
     pub frame_hash: Option<String>,
+    /// What the job cost the run, wall clock (ns): worker start-up where it needed one,
+    /// init, every sample, readback and the host's checks (accuracy, audit).
+    #[serde(default)]
+    pub wall_ns: Option<u64>,
 }
 
 /// How a render job's sample series ended.
@@ -518,6 +522,7 @@ impl Row {
             noisy: None,
             interference: None,
             frame_hash: None,
+            wall_ns: None,
         }
     }
 

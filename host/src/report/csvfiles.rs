@@ -49,7 +49,7 @@ fn knob_cells(r: &Row, names: &[String]) -> Vec<String> {
 }
 
 /// The fixed columns of `summary.csv`; the `knob_<name>` columns follow them.
-pub const SUMMARY_COLUMNS: [&str; 51] = [
+pub const SUMMARY_COLUMNS: [&str; 52] = [
     "job",
     "plugin",
     "plugin_version",
@@ -101,6 +101,7 @@ pub const SUMMARY_COLUMNS: [&str; 51] = [
     "wrong_image",
     "wet_samples",
     "dry_samples",
+    "wall_ms",
 ];
 
 /// Writes `summary.csv`: one line per job ([`SUMMARY_COLUMNS`], then a `knob_<name>` column
@@ -195,6 +196,7 @@ pub fn write_summary_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
             r.wrong_image().unwrap_or_default(),
             r.wet.as_ref().map(|e| e.n.to_string()).unwrap_or_default(),
             r.dry.as_ref().map(|e| e.n.to_string()).unwrap_or_default(),
+            opt(r.wall_ns.map(|v| v as f64)),
         ];
         rec.extend(knob_cells(r, &knobs));
         w.write_record(rec)?;

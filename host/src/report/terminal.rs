@@ -525,6 +525,29 @@ pub fn status_counts(rows: &[Row]) -> Vec<String> {
         .collect()
 }
 
+/// Where the run's time went: wall time of the jobs per plugin, largest first.
+pub fn wall_line(rows: &[Row]) -> Option<String> {
+    let mut by: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
+    for r in rows {
+        if let Some(ns) = r.wall_ns {
+            let e = by.entry(r.label.plugin.as_str()).or_default();
+            e.0 += ns as f64 / 1e9;
+            e.1 += 1;
+        }
+    }
+    if by.is_empty() {
+        return None;
+    }
+    let mut v: Vec<(&str, (f64, usize))> = by.into_iter().collect();
+    v.sort_by(|a, b| b.1 .0.total_cmp(&a.1 .0));
+    let total: f64 = v.iter().map(|x| x.1 .0).sum();
+    let parts: Vec<String> = v
+        .iter()
+        .map(|(p, (s, n))| format!("{p} {s:.1} s ({n} jobs)"))
+        .collect();
+    Some(format!("job time {total:.1} s: {}", parts.join(", ")))
+}
+
 /// A finished job as one plain line for logs: `[12/160] resvg tiger.svg render: ok, wet
 /// median 1.234 ms`.
 pub fn job_line(r: &Row, done: usize, total: usize) -> String {
@@ -607,6 +630,9 @@ impl Reporter for TerminalReporter {
                     crate::outln!("{}", t.table);
                 }
                 for line in status_counts(rows) {
+                    crate::outln!("{line}");
+                }
+                if let Some(line) = wall_line(rows) {
                     crate::outln!("{line}");
                 }
                 for line in qualified_lines(rows) {

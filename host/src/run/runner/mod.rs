@@ -552,6 +552,7 @@ impl<'a> Runner<'a> {
                 })
             });
             let settled = job.settled.clone().or(over_cap);
+            let started = std::time::Instant::now();
             let mut row = match &settled {
                 Some(status) => Row::failed(job.label.clone(), status, None),
                 None => match self.execute(job) {
@@ -616,6 +617,7 @@ impl<'a> Runner<'a> {
                 row.parse_ns = Some(s.parse_ns);
                 row.lower_ns = Some(s.lower_ns);
             }
+            row.wall_ns = Some(started.elapsed().as_nanos() as u64);
             if let Some((samples, missed, failures)) = self.last_monitor.take() {
                 for f in &failures {
                     reporter.event(&Event::MonitorStopped { message: f });
