@@ -1,8 +1,7 @@
 //! The run's result plots beside the accuracy-cost one: `plots/render_times.svg` (each
 //! scene's wet medians per renderer, with their intervals and wrong images marked) and
 //! `plots/scaling.svg` (tessellation time against primitive count, log-log, measured points
-//! with their intervals and the fitted lines, the thesis' lines beside), and the run summary
-//! (per scene, the fastest renderer whose frame is right).
+//! with their intervals and the fitted lines, the thesis' lines beside).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -13,6 +12,7 @@ use plotters::prelude::*;
 use crate::analyze::fit::{scaling_fits, THESIS_FITS};
 use crate::measure::{Row, Suite};
 use crate::report::csvfiles::scaling_points;
+use crate::report::plot::log_ticks;
 
 /// Ten distinguishable colours (Tableau 10), one per renderer or series.
 pub const PALETTE: [RGBColor; 10] = [
@@ -27,23 +27,6 @@ pub const PALETTE: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
-
-/// 1-2-5 ticks over `lo..hi`, denser when that gives fewer than three.
-fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let ticks = |m: &[f64]| -> Vec<f64> {
-        let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
-        (e0..=e1)
-            .flat_map(|e| m.iter().map(move |v| v * 10f64.powi(e)))
-            .filter(|v| (lo..=hi).contains(v))
-            .collect()
-    };
-    let coarse = ticks(&[1.0, 2.0, 5.0]);
-    if coarse.len() >= 3 {
-        coarse
-    } else {
-        ticks(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0])
-    }
-}
 
 /// A tick label with enough digits to tell the ticks apart.
 fn tick_label(v: &f64) -> String {
@@ -400,70 +383,4 @@ pub fn write_run_charts(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
     render_times_chart(&dir.join("render_times.svg"), rows).map_err(std::io::Error::other)?;
     scaling_chart(&dir.join("scaling.svg"), rows).map_err(std::io::Error::other)?;
     Ok(())
-}
-
-/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
-/// median with its interval, the most accurate renderer and its mean error, and the renderers
-/// that drew a wrong image.
-pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
-    let mut t = crate::report::terminal::table(&[
-        "scene",
-        "fastest right frame",
-        "wet median ms (95% CI)",
-        "most accurate",
-        "mean error %",
-        "wrong image",
-    ]);
-    let mut by_scene: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
-    for r in rows
-        .iter()
-        .filter(|r| r.label.suite == Suite::Render && r.is_ok())
-    {
-        by_scene.entry(&r.label.scene).or_default().push(r);
-    }
-    for (scene, rs) in by_scene {
-        let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
-        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
-            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
-            m(a).total_cmp(&m(b))
-        });
-        let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
-            let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
-            e(a).total_cmp(&e(b))
-        });
-        let wrong: Vec<&str> = rs
-            .iter()
-            .filter(|r| r.wrong_image().is_some())
-            .map(|r| r.label.plugin.as_str())
-            .collect();
-        t.add_row([
-            scene.to_string(),
-            fastest
-                .map(|r| {
-                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
-                    format!("{}{noisy}", r.label.plugin)
-                })
-                .unwrap_or_else(|| "-".into()),
-            fastest
-                .and_then(|r| r.wet.as_ref())
-                .map(|w| {
-                    format!(
-                        "{:.3} ({:.3}..{:.3})",
-                        w.median / 1e6,
-                        w.median_ci_low / 1e6,
-                        w.median_ci_high / 1e6
-                    )
-                })
-                .unwrap_or_else(|| "-".into()),
-            accurate
-                .map(|r| r.label.plugin.clone())
-                .unwrap_or_else(|| "-".into()),
-            accurate
-                .and_then(|r| r.accuracy.as_ref())
-                .map(|a| format!("{:.3}", a.mae_fraction() * 100.0))
-                .unwrap_or_else(|| "-".into()),
-            wrong.join(", "),
-        ]);
-    }
-    t
 }

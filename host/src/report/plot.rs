@@ -87,7 +87,7 @@ pub type CostPoint = (f64, f64, bool, String);
 
 /// Ticks for a log axis over `lo..hi`: 1, 2, 5 times each power of ten inside it, or every
 /// integer multiple when that gives fewer than three (a narrow range).
-fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
+pub(crate) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let ticks = |mantissas: &[f64]| -> Vec<f64> {
         let (e0, e1) = (lo.log10().floor() as i32, hi.log10().ceil() as i32);
         (e0..=e1)

@@ -147,7 +147,7 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
             add(
                 "Summary",
                 "per scene: the fastest renderer whose frame is right (a wrong image is never the fastest), and the most accurate",
-                crate::report::charts::summary_table(&render),
+                scene_summary_table(&render),
             );
         }
         add("Render suite", "", summary_table(&render));
@@ -652,4 +652,70 @@ impl Reporter for TerminalReporter {
             }
         }
     }
+}
+
+/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
+/// median with its interval, the most accurate renderer and its mean error, and the renderers
+/// that drew a wrong image.
+pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = table(&[
+        "scene",
+        "fastest right frame",
+        "wet median ms (95% CI)",
+        "most accurate",
+        "mean error %",
+        "wrong image",
+    ]);
+    let mut by_scene: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Render && r.is_ok())
+    {
+        by_scene.entry(&r.label.scene).or_default().push(r);
+    }
+    for (scene, rs) in by_scene {
+        let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
+        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
+            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
+            m(a).total_cmp(&m(b))
+        });
+        let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
+            let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
+            e(a).total_cmp(&e(b))
+        });
+        let wrong: Vec<&str> = rs
+            .iter()
+            .filter(|r| r.wrong_image().is_some())
+            .map(|r| r.label.plugin.as_str())
+            .collect();
+        t.add_row([
+            scene.to_string(),
+            fastest
+                .map(|r| {
+                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
+                    format!("{}{noisy}", r.label.plugin)
+                })
+                .unwrap_or_else(|| "-".into()),
+            fastest
+                .and_then(|r| r.wet.as_ref())
+                .map(|w| {
+                    format!(
+                        "{:.3} ({:.3}..{:.3})",
+                        w.median / 1e6,
+                        w.median_ci_low / 1e6,
+                        w.median_ci_high / 1e6
+                    )
+                })
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .map(|r| r.label.plugin.clone())
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .and_then(|r| r.accuracy.as_ref())
+                .map(|a| format!("{:.3}", a.mae_fraction() * 100.0))
+                .unwrap_or_else(|| "-".into()),
+            wrong.join(", "),
+        ]);
+    }
+    t
 }
