@@ -155,6 +155,11 @@ fn the_report_plots_parse_and_show_each_renderer_and_tessellator() {
         "the thesis' lines beside its layout"
     );
     assert!(html.contains("<h2>Summary</h2>"), "the summary section");
+    let frames = svgs
+        .iter()
+        .find(|s| s.contains("wet frames per job"))
+        .expect("the frame-time plot");
+    assert!(frames.contains("resvg / shapes.svg") && frames.contains("vello-cpu / strokes.svg"));
     // Every embedded image decodes.
     let mut images = 0;
     for part in html.split("data:image/png;base64,").skip(1) {

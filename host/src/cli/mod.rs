@@ -239,6 +239,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
             let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;
             // The plots that come from the rows alone are drawn again too.
             crate::report::charts::write_run_charts(&args.run_dir, &rows)
+                .and_then(|()| crate::report::sweep::write_sweep(&args.run_dir, &rows))
                 .with_context(|| format!("cannot write {}/plots", args.run_dir.display()))?;
             let path = crate::report::html::write_report(&args.run_dir, &info, &rows)
                 .with_context(|| format!("cannot write {}/report.html", args.run_dir.display()))?;

@@ -382,5 +382,154 @@ pub fn write_run_charts(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
     std::fs::create_dir_all(&dir)?;
     render_times_chart(&dir.join("render_times.svg"), rows).map_err(std::io::Error::other)?;
     scaling_chart(&dir.join("scaling.svg"), rows).map_err(std::io::Error::other)?;
+    frames_chart(&dir.join("frames.svg"), rows).map_err(std::io::Error::other)?;
     Ok(())
+}
+
+/// The most jobs `frames.svg` draws (the rest are named in its caption).
+pub const MAX_FRAME_ROWS: usize = 80;
+
+/// Writes `plots/frames.svg`: for each render job (up to [`MAX_FRAME_ROWS`]), its wet frames'
+/// distribution on a shared log time axis (whisker from the fastest to the slowest frame,
+/// box from the 25th to the 75th percentile, a tick at the median), and beside it the frames
+/// in the order they were taken, scaled to the job's own range, so warm-up, drift and
+/// bimodal runs show. Nothing when no render job kept frames.
+pub fn frames_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
+    let mut jobs: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.label.suite == Suite::Render && r.frames_ns.len() >= 2)
+        .collect();
+    if jobs.is_empty() {
+        return Ok(false);
+    }
+    jobs.sort_by(|a, b| (&a.label.plugin, &a.label.scene).cmp(&(&b.label.plugin, &b.label.scene)));
+    let left_out = jobs.len().saturating_sub(MAX_FRAME_ROWS);
+    jobs.truncate(MAX_FRAME_ROWS);
+    let n = jobs.len();
+    let ms = |v: &u64| *v as f64 / 1e6;
+    let (lo, hi) = jobs
+        .iter()
+        .flat_map(|r| r.frames_ns.iter().map(ms))
+        .fold((f64::MAX, f64::MIN), |(a, b), v| {
+            (a.min(v.max(1e-4)), b.max(v))
+        });
+    let (lo, hi) = (lo * 0.8, hi * 1.25);
+    let height = (90 + n * 18) as u32;
+    let root = SVGBackend::new(path, (1100, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let title = format!(
+        "wet frames per job: distribution (min | 25-75% | max, tick: median) and sequence{}",
+        if left_out > 0 {
+            format!(" ({left_out} jobs left out)")
+        } else {
+            String::new()
+        }
+    );
+    let root = root
+        .titled(&title, ("sans-serif", 15))
+        .map_err(|e| e.to_string())?;
+    let (left, right) = root.split_horizontally(720);
+    let labels: Vec<String> = jobs
+        .iter()
+        .map(|r| format!("{} / {}", r.label.plugin, r.label.scene))
+        .collect();
+    let mut chart = ChartBuilder::on(&left)
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(260)
+        .build_cartesian_2d(
+            (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)),
+            0.0..n as f64,
+        )
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_y_mesh()
+        .y_labels(n * 2 + 1)
+        .y_label_formatter(&|y| {
+            let i = y.floor() as usize;
+            if (y - i as f64 - 0.5).abs() < 1e-6 && i < n {
+                labels[n - 1 - i].clone()
+            } else {
+                String::new()
+            }
+        })
+        .x_label_formatter(&tick_label)
+        .x_desc("frame time (ms, log scale)")
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    let plugins: Vec<&str> = {
+        let mut p: Vec<&str> = jobs.iter().map(|r| r.label.plugin.as_str()).collect();
+        p.dedup();
+        p
+    };
+    let colour = |r: &Row| {
+        PALETTE[plugins
+            .iter()
+            .position(|p| *p == r.label.plugin)
+            .unwrap_or(0)
+            % PALETTE.len()]
+    };
+    let mut spark = ChartBuilder::on(&right)
+        .margin(8)
+        .x_label_area_size(32)
+        .y_label_area_size(4)
+        .build_cartesian_2d(0.0..1.0, 0.0..n as f64)
+        .map_err(|e| e.to_string())?;
+    spark
+        .configure_mesh()
+        .disable_mesh()
+        .y_labels(0)
+        .x_labels(2)
+        .x_label_formatter(&|x| {
+            if *x < 0.5 {
+                "first".into()
+            } else {
+                "last".into()
+            }
+        })
+        .x_desc("frames in order (each job scaled to its own min..max)")
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (i, r) in jobs.iter().enumerate() {
+        let y = (n - 1 - i) as f64;
+        let c = colour(r);
+        let mut v: Vec<f64> = r.frames_ns.iter().map(ms).collect();
+        let seq = v.clone();
+        v.sort_by(f64::total_cmp);
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        let (min, q1, med, q3, max) = (v[0], q(0.25), q(0.5), q(0.75), v[v.len() - 1]);
+        chart
+            .draw_series([
+                PathElement::new(
+                    vec![(min.max(lo), y + 0.5), (max.min(hi), y + 0.5)],
+                    c.stroke_width(1),
+                ),
+                PathElement::new(
+                    vec![(med, y + 0.15), (med, y + 0.85)],
+                    BLACK.stroke_width(2),
+                ),
+            ])
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series([Rectangle::new(
+                [(q1, y + 0.25), (q3.max(q1 * 1.0001), y + 0.75)],
+                c.mix(0.5).filled(),
+            )])
+            .map_err(|e| e.to_string())?;
+        let span = (max - min).max(1e-12);
+        let last = (seq.len() - 1).max(1) as f64;
+        spark
+            .draw_series(LineSeries::new(
+                seq.iter()
+                    .enumerate()
+                    .map(|(k, t)| (k as f64 / last, y + 0.1 + 0.8 * (t - min) / span)),
+                c.stroke_width(1),
+            ))
+            .map_err(|e| e.to_string())?;
+    }
+    root.present().map_err(|e| e.to_string())?;
+    Ok(true)
 }

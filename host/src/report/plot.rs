@@ -180,15 +180,93 @@ pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> 
                 )
             }))
             .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(
-                pts.iter()
-                    .map(|p| Text::new(p.3.clone(), (pos(p.0), pos(p.1)), ("sans-serif", 11))),
-            )
-            .map_err(|e| e.to_string())?;
+    }
+    // Point labels, placed where they overlap no other label and no point: the first free
+    // spot of a few around the point (right, below, left, above, then further out); a label
+    // with no free spot is left out of the plot (the table has every setting).
+    let marks: Vec<(i32, i32)> = all
+        .iter()
+        .map(|&(x, y)| chart.backend_coord(&(pos(x), pos(y))))
+        .collect();
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    // The legend goes in the corner with the fewest points; labels keep out of it.
+    let legend_w = 14
+        + 7 * series
+            .iter()
+            .map(|s| s.0.chars().count() as i32)
+            .max()
+            .unwrap_or(4)
+        + 30;
+    let legend_h = 12 + 20 * series.len() as i32;
+    let corners = [
+        (SeriesLabelPosition::UpperLeft, (xr.start, yr.start)),
+        (
+            SeriesLabelPosition::UpperRight,
+            (xr.end - legend_w, yr.start),
+        ),
+        (
+            SeriesLabelPosition::LowerLeft,
+            (xr.start, yr.end - legend_h),
+        ),
+        (
+            SeriesLabelPosition::LowerRight,
+            (xr.end - legend_w, yr.end - legend_h),
+        ),
+    ];
+    let inside = |m: &(i32, i32), (x, y): (i32, i32)| {
+        m.0 >= x - 10 && m.0 <= x + legend_w + 10 && m.1 >= y - 10 && m.1 <= y + legend_h + 10
+    };
+    let (legend_pos, legend_at) = corners
+        .iter()
+        .min_by_key(|(_, at)| marks.iter().filter(|m| inside(m, *at)).count())
+        .cloned()
+        .expect("four corners");
+    let mut placed: Vec<(i32, i32, i32, i32)> = vec![(
+        legend_at.0 - 4,
+        legend_at.1 - 4,
+        legend_at.0 + legend_w + 4,
+        legend_at.1 + legend_h + 4,
+    )];
+    let hits = |b: &(i32, i32, i32, i32), placed: &[(i32, i32, i32, i32)]| {
+        b.0 < xr.start
+            || b.2 > xr.end
+            || b.1 < yr.start
+            || b.3 > yr.end
+            || placed
+                .iter()
+                .any(|p| b.0 < p.2 && p.0 < b.2 && b.1 < p.3 && p.1 < b.3)
+            || marks
+                .iter()
+                .any(|m| m.0 + 4 > b.0 && m.0 - 4 < b.2 && m.1 + 4 > b.1 && m.1 - 4 < b.3)
+    };
+    for p in series.iter().flat_map(|s| s.1.iter()) {
+        let (px, py) = chart.backend_coord(&(pos(p.0), pos(p.1)));
+        let (w, h) = ((p.3.chars().count() as f64 * 6.2) as i32 + 2, 13);
+        let spots = [
+            (8, -h / 2),
+            (-w / 2, 8),
+            (-w - 8, -h / 2),
+            (-w / 2, -h - 8),
+            (8, 10),
+            (8, -h - 10),
+            (-w - 8, 10),
+            (-w - 8, -h - 10),
+            (-w / 2, 22),
+            (-w / 2, -h - 22),
+        ];
+        let free = spots
+            .iter()
+            .map(|(dx, dy)| (px + dx, py + dy, px + dx + w, py + dy + h))
+            .find(|b| !hits(b, &placed));
+        if let Some(b) = free {
+            root.draw(&Text::new(p.3.clone(), (b.0, b.1), ("sans-serif", 11)))
+                .map_err(|e| e.to_string())?;
+            placed.push(b);
+        }
     }
     chart
         .configure_series_labels()
+        .position(legend_pos)
         .border_style(BLACK)
         .background_style(WHITE.mix(0.8))
         .draw()
@@ -244,5 +322,61 @@ mod tests {
             .filter(|v| (0.1..1.2).contains(v))
             .collect();
         assert!(ys.len() >= 3, "y labels {labels:?}");
+    }
+
+    #[test]
+    fn accuracy_cost_labels_do_not_overlap() {
+        // wgpu-tess's tolerances cluster within a few pixels of each other.
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("cost.svg");
+        let tol = ["1", "0.5", "0.25", "0.1", "0.05", "0.01", "0.001"];
+        let pts: Vec<CostPoint> = tol
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                (
+                    16.0 + i as f64 * 0.4,
+                    0.45 - i as f64 * 0.004,
+                    false,
+                    format!("tolerance={t}"),
+                )
+            })
+            .collect();
+        accuracy_cost_chart(&path, &[("wgpu-tess".into(), pts)]).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        // Each <text x=.. y=..>label</text> with the label's box as the chart placed it.
+        let mut boxes = Vec::new();
+        for t in svg.split("<text").skip(1) {
+            let attr = |name: &str| -> f64 {
+                let k = format!(" {name}=\"");
+                let i = t.find(&k).unwrap() + k.len();
+                t[i..i + t[i..].find('"').unwrap()].parse().unwrap()
+            };
+            let label = t
+                .split('>')
+                .nth(1)
+                .unwrap()
+                .split('<')
+                .next()
+                .unwrap()
+                .trim();
+            if label.starts_with("tolerance=") {
+                let (x, y) = (attr("x"), attr("y"));
+                boxes.push((
+                    label.to_string(),
+                    x,
+                    y,
+                    x + label.len() as f64 * 6.2,
+                    y + 13.0,
+                ));
+            }
+        }
+        assert!(boxes.len() >= 3, "most labels have room: {boxes:?}");
+        for (i, a) in boxes.iter().enumerate() {
+            for b in &boxes[i + 1..] {
+                let overlap = a.1 < b.3 && b.1 < a.3 && a.2 < b.4 && b.2 < a.4;
+                assert!(!overlap, "{} overlaps {}", a.0, b.0);
+            }
+        }
     }
 }
