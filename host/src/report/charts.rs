@@ -533,3 +533,82 @@ pub fn frames_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
     root.present().map_err(|e| e.to_string())?;
     Ok(true)
 }
+
+/// The colour of a stability verdict: green stable, orange inaccurate, red failed, grey
+/// unsupported or skipped.
+fn verdict_colour(v: &str) -> RGBColor {
+    if v.starts_with("stable") {
+        RGBColor(102, 189, 99)
+    } else if v.starts_with("inaccurate") {
+        RGBColor(253, 174, 97)
+    } else if v.starts_with("failed") {
+        RGBColor(215, 48, 39)
+    } else {
+        RGBColor(200, 200, 200)
+    }
+}
+
+/// Writes `plots/stability.svg`: a case × plugin grid, each cell coloured by its verdict
+/// (green stable, orange inaccurate, red failed, grey unsupported or not analysed).
+pub fn stability_grid(
+    path: &Path,
+    table: &BTreeMap<String, BTreeMap<String, String>>,
+    plugins: &[String],
+) -> Result<(), String> {
+    let cases: Vec<&String> = table.keys().collect();
+    let (rows, cols) = (cases.len().max(1), plugins.len().max(1));
+    let height = (100 + rows * 16) as u32;
+    let width = (360 + cols * 110) as u32;
+    let root = SVGBackend::new(path, (width, height)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "stability: verdict per case (green stable, orange inaccurate, red failed, grey unsupported)",
+            ("sans-serif", 14),
+        )
+        .margin(10)
+        .x_label_area_size(24)
+        .y_label_area_size(300)
+        .build_cartesian_2d(0.0..cols as f64, 0.0..rows as f64)
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels(cols * 2 + 1)
+        .y_labels(rows * 2 + 1)
+        .x_label_formatter(&|x| {
+            let i = x.floor() as usize;
+            if (x - i as f64 - 0.5).abs() < 1e-6 {
+                plugins.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .y_label_formatter(&|y| {
+            let i = y.floor() as usize;
+            if (y - i as f64 - 0.5).abs() < 1e-6 && i < rows {
+                cases
+                    .get(rows - 1 - i)
+                    .map(|c| c.to_string())
+                    .unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .label_style(("sans-serif", 10))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    for (ri, case) in cases.iter().enumerate() {
+        let y = (rows - 1 - ri) as f64;
+        for (ci, p) in plugins.iter().enumerate() {
+            let v = table[*case].get(p).map(String::as_str).unwrap_or("-");
+            chart
+                .draw_series([Rectangle::new(
+                    [(ci as f64 + 0.04, y + 0.08), (ci as f64 + 0.96, y + 0.92)],
+                    verdict_colour(v).filled(),
+                )])
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())
+}

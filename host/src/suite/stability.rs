@@ -479,12 +479,16 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         st::META_PIXELS * 100.0
     );
     crate::outln!("{rule}");
+    std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::report::charts::stability_grid(&run_dir.join("plots/stability.svg"), &table, &names)
+        .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     let info = finish_run_info(info, &run_dir)?;
     let report =
         crate::report::html::Page::new(&info, &format!("vgpu-bench stability {}", info.run_id))
             .heading("Verdicts per case")
             .table(&t)
             .text(&rule)
+            .plots(&run_dir)
             .heading("Metamorphic breakdown")
             .lines(&breakdowns)
             .lines(&crate::report::terminal::status_counts(&rows))
