@@ -383,6 +383,7 @@ pub fn write_run_charts(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
     render_times_chart(&dir.join("render_times.svg"), rows).map_err(std::io::Error::other)?;
     scaling_chart(&dir.join("scaling.svg"), rows).map_err(std::io::Error::other)?;
     frames_chart(&dir.join("frames.svg"), rows).map_err(std::io::Error::other)?;
+    tolerance_chart(&dir.join("tolerance.svg"), rows).map_err(std::io::Error::other)?;
     Ok(())
 }
 
@@ -611,4 +612,147 @@ pub fn stability_grid(
         }
     }
     root.present().map_err(|e| e.to_string())
+}
+
+/// One tolerance-sweep point: tolerance, triangles, median ms, outline error.
+type TolerancePoint = (f64, f64, f64, Option<f64>);
+
+/// Writes `plots/tolerance.svg`: the tolerance sweep, one line per (tessellator, primitive),
+/// log-log: output triangles against tolerance, time against tolerance, and outline error
+/// against time (what accuracy costs a tessellator). Nothing without tolerance rows.
+pub fn tolerance_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
+    let mut series: BTreeMap<String, Vec<TolerancePoint>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == Suite::Tolerance && r.is_ok())
+    {
+        let (Some(tol), Some(tri), Some(t)) = (
+            r.label
+                .knobs
+                .get("tolerance")
+                .and_then(|t| t.parse::<f64>().ok()),
+            r.triangles,
+            &r.tessellate,
+        ) else {
+            continue;
+        };
+        let name = format!(
+            "{} {}",
+            r.label.plugin,
+            r.label.primitive.as_deref().unwrap_or("")
+        );
+        series
+            .entry(name)
+            .or_default()
+            .push((tol, tri as f64, t.median / 1e6, r.error));
+    }
+    if series.is_empty() {
+        return Ok(false);
+    }
+    for v in series.values_mut() {
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    let root = SVGBackend::new(path, (1200, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let root = root
+        .titled(
+            "tolerance sweep: what a tessellator's accuracy costs",
+            ("sans-serif", 15),
+        )
+        .map_err(|e| e.to_string())?;
+    let panels = root.split_evenly((1, 3));
+    let range = |vals: Vec<f64>| -> (f64, f64) {
+        let lo = vals
+            .iter()
+            .copied()
+            .filter(|v| *v > 0.0)
+            .fold(f64::MAX, f64::min);
+        let hi = vals.iter().copied().fold(f64::MIN, f64::max);
+        if lo > hi {
+            (1e-3, 1.0)
+        } else {
+            (lo * 0.7, hi * 1.4)
+        }
+    };
+    let all = || series.values().flatten();
+    let tol = range(all().map(|p| p.0).collect());
+    let tri = range(all().map(|p| p.1).collect());
+    let ms = range(all().map(|p| p.2).collect());
+    let err = range(all().filter_map(|p| p.3).collect());
+    type Pick = fn(&TolerancePoint) -> Option<(f64, f64)>;
+    // x axis name, y axis name, x range, y range, the point's coordinates.
+    type Panel = (&'static str, &'static str, (f64, f64), (f64, f64), Pick);
+    let specs: [Panel; 3] = [
+        ("tolerance", "output triangles", tol, tri, |p| {
+            Some((p.0, p.1))
+        }),
+        ("tolerance", "median time (ms)", tol, ms, |p| {
+            Some((p.0, p.2))
+        }),
+        (
+            "median time (ms)",
+            "outline error (svg units)",
+            ms,
+            err,
+            |p| p.3.filter(|e| *e > 0.0).map(|e| (p.2, e)),
+        ),
+    ];
+    for (k, ((xd, yd, xr, yr, pick), area)) in specs.into_iter().zip(panels.iter()).enumerate() {
+        // A narrow panel over several decades gets one tick per decade (1-2-5 collide).
+        let ticks = |lo: f64, hi: f64| -> Vec<f64> {
+            let t = log_ticks(lo, hi);
+            if hi / lo > 200.0 {
+                t.into_iter()
+                    .filter(|v| (v.log10() - v.log10().round()).abs() < 1e-9)
+                    .collect()
+            } else {
+                t
+            }
+        };
+        let mut chart = ChartBuilder::on(area)
+            .margin(10)
+            .x_label_area_size(34)
+            .y_label_area_size(56)
+            .build_cartesian_2d(
+                (xr.0..xr.1).log_scale().with_key_points(ticks(xr.0, xr.1)),
+                (yr.0..yr.1).log_scale().with_key_points(ticks(yr.0, yr.1)),
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_label_formatter(&tick_label)
+            .y_label_formatter(&tick_label)
+            .x_desc(xd)
+            .y_desc(yd)
+            .label_style(("sans-serif", 10))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (name, pts)) in series.iter().enumerate() {
+            let c = PALETTE[i % PALETTE.len()];
+            let xy: Vec<(f64, f64)> = pts.iter().filter_map(pick).collect();
+            let s = chart
+                .draw_series(LineSeries::new(xy.clone(), c.stroke_width(2)))
+                .map_err(|e| e.to_string())?;
+            if k == 0 {
+                s.label(name.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 14, y)], c.stroke_width(2))
+                });
+            }
+            chart
+                .draw_series(xy.iter().map(|&p| Circle::new(p, 2, c.filled())))
+                .map_err(|e| e.to_string())?;
+        }
+        if k == 0 {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .border_style(BLACK)
+                .background_style(WHITE.mix(0.9))
+                .label_font(("sans-serif", 10))
+                .draw()
+                .map_err(|e| e.to_string())?;
+        }
+    }
+    root.present().map_err(|e| e.to_string())?;
+    Ok(true)
 }

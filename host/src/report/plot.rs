@@ -104,7 +104,7 @@ pub(crate) fn log_ticks(lo: f64, hi: f64) -> Vec<f64> {
 }
 
 /// Error against time, log-log, one line per renderer (points in knob order), Pareto points
-/// ringed.
+/// larger and joined by a dashed staircase (the front).
 pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> Result<(), String> {
     let all: Vec<(f64, f64)> = series
         .iter()
@@ -180,6 +180,29 @@ pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> 
                 )
             }))
             .map_err(|e| e.to_string())?;
+        // The renderer's Pareto front: its settings nothing else beats on both axes, as a
+        // dashed staircase from the fastest to the most accurate.
+        let mut front: Vec<(f64, f64)> = pts
+            .iter()
+            .filter(|p| p.2)
+            .map(|p| (pos(p.0), pos(p.1)))
+            .collect();
+        front.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if front.len() >= 2 {
+            let mut stairs = vec![front[0]];
+            for w in front.windows(2) {
+                stairs.push((w[0].0, w[1].1));
+                stairs.push(w[1]);
+            }
+            chart
+                .draw_series(DashedLineSeries::new(
+                    stairs,
+                    5,
+                    4,
+                    BLACK.mix(0.6).stroke_width(1),
+                ))
+                .map_err(|e| e.to_string())?;
+        }
     }
     // Point labels, placed where they overlap no other label and no point: the first free
     // spot of a few around the point (right, below, left, above, then further out); a label
