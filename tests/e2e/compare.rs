@@ -117,7 +117,30 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
         }
     });
     let csv = out.path().join("compare.csv");
-    let (code, stdout) = compare(&run, &worse, &["--csv", csv.to_str().unwrap()]);
+    let page = out.path().join("compare.html");
+    let (code, stdout) = compare(
+        &run,
+        &worse,
+        &[
+            "--csv",
+            csv.to_str().unwrap(),
+            "--report",
+            page.to_str().unwrap(),
+        ],
+    );
+    // The page: the changes as printed and the ratio plot, one dot per timing.
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("vgpu-bench compare"), "{html}");
+    let svg = &html[html.find("<svg").expect("the ratio plot")..];
+    usvg::Tree::from_str(
+        &svg[..svg.find("</svg>").unwrap() + 6],
+        &usvg::Options::default(),
+    )
+    .expect("valid SVG");
+    assert!(
+        svg.contains("resvg / shapes.svg [anti_alias=on] (wet)"),
+        "{svg:.300}"
+    );
     assert_eq!(code, Some(3), "{stdout}");
     let line = stdout
         .lines()

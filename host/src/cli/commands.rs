@@ -41,6 +41,20 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
         }
         crate::out!("{}", crate::report::compare::render(&c, th, args.all));
     }
+    if let Some(path) = &args.report {
+        let text = crate::report::compare::render(&c, th, false);
+        let svg = crate::report::charts::compare_chart(&c, th.time).map_err(anyhow::Error::msg)?;
+        crate::report::html::Page::new(
+            &new_info,
+            &format!("vgpu-bench compare {} -> {}", old.display(), new.display()),
+        )
+        .lines(&caveats)
+        .heading("What changed")
+        .pre(&text)
+        .svg(&svg)
+        .write_to(path)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    }
     if let Some(path) = &args.csv {
         crate::report::compare::write_csv(path, &c, th)
             .with_context(|| format!("cannot write {}", path.display()))?;

@@ -124,6 +124,10 @@ pub struct CompareArgs {
     /// Where run names (`latest`, a `--name`) are looked up when OLD or NEW is not a folder.
     #[arg(long, default_value = "results", value_name = "DIR")]
     pub results: PathBuf,
+    /// Also write the comparison as an HTML page: the new run's facts, the changes, and a
+    /// plot of every timing's new/old ratio with its interval.
+    #[arg(long, value_name = "FILE")]
+    pub report: Option<PathBuf>,
     /// Also write the comparison to this CSV file: every timing, status change, accuracy
     /// pair and one-sided job.
     #[arg(long, value_name = "FILE")]

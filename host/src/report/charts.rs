@@ -756,3 +756,123 @@ pub fn tolerance_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
     root.present().map_err(|e| e.to_string())?;
     Ok(true)
 }
+
+/// The most timings the compare plot draws (the most changed first).
+pub const MAX_COMPARE_ROWS: usize = 60;
+
+/// The comparison as an SVG document: each timing's new/old ratio with its 95% interval on a
+/// log axis, the most changed first (up to [`MAX_COMPARE_ROWS`]), coloured by verdict (red
+/// slower, green faster, grey unchanged, hollow when not judged: noisy or a wrong image),
+/// with the line of no change and the threshold's band.
+pub fn compare_chart(
+    c: &crate::report::compare::Comparison,
+    threshold: f64,
+) -> Result<String, String> {
+    use crate::analyze::compare::Verdict;
+    let mut t: Vec<&crate::report::compare::TimingChange> = c.timings.iter().collect();
+    if t.is_empty() {
+        return Ok(String::new());
+    }
+    t.sort_by(|a, b| {
+        b.change
+            .ratio
+            .ln()
+            .abs()
+            .total_cmp(&a.change.ratio.ln().abs())
+    });
+    let left_out = t.len().saturating_sub(MAX_COMPARE_ROWS);
+    t.truncate(MAX_COMPARE_ROWS);
+    let n = t.len();
+    let lo = t
+        .iter()
+        .map(|x| x.change.low)
+        .fold(1.0 - threshold, f64::min)
+        .max(1e-3)
+        * 0.9;
+    let hi = t
+        .iter()
+        .map(|x| x.change.high)
+        .fold(1.0 + threshold, f64::max)
+        * 1.1;
+    let mut svg = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut svg, (1000, (90 + n * 16) as u32)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let labels: Vec<String> = t
+            .iter()
+            .map(|x| format!("{} ({})", x.job, x.metric))
+            .collect();
+        let title = format!(
+            "new / old per timing, 95% interval (red slower, green faster, grey unchanged, hollow: not judged){}",
+            if left_out > 0 { format!("; {left_out} smaller changes left out") } else { String::new() }
+        );
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 13))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(420)
+            .build_cartesian_2d(
+                (lo..hi).log_scale().with_key_points(log_ticks(lo, hi)),
+                0.0..n as f64,
+            )
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .disable_y_mesh()
+            .y_labels(n * 2 + 1)
+            .y_label_formatter(&|y| {
+                let i = y.floor() as usize;
+                if (y - i as f64 - 0.5).abs() < 1e-6 && i < n {
+                    labels[n - 1 - i].clone()
+                } else {
+                    String::new()
+                }
+            })
+            .x_label_formatter(&tick_label)
+            .x_desc("new / old (log scale)")
+            .label_style(("sans-serif", 10))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series([Rectangle::new(
+                [(1.0 - threshold, 0.0), (1.0 + threshold, n as f64)],
+                RGBColor(230, 230, 230).filled(),
+            )])
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series([PathElement::new(
+                vec![(1.0, 0.0), (1.0, n as f64)],
+                BLACK.stroke_width(1),
+            )])
+            .map_err(|e| e.to_string())?;
+        for (i, x) in t.iter().enumerate() {
+            let y = (n - 1 - i) as f64 + 0.5;
+            let c = match x.verdict {
+                Verdict::Slower => RGBColor(215, 48, 39),
+                Verdict::Faster => RGBColor(26, 152, 80),
+                _ => RGBColor(120, 120, 120),
+            };
+            let judged = !matches!(x.verdict, Verdict::Noisy | Verdict::WrongImage);
+            chart
+                .draw_series([PathElement::new(
+                    vec![(x.change.low.max(lo), y), (x.change.high.min(hi), y)],
+                    c.stroke_width(2),
+                )])
+                .map_err(|e| e.to_string())?;
+            chart
+                .draw_series([Circle::new(
+                    (x.change.ratio, y),
+                    4,
+                    if judged {
+                        c.filled()
+                    } else {
+                        c.stroke_width(2)
+                    },
+                )])
+                .map_err(|e| e.to_string())?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(svg)
+}

@@ -183,6 +183,26 @@ impl Page {
         self
     }
 
+    /// Preformatted text (a terminal table as it prints).
+    pub fn pre(&mut self, text: &str) -> &mut Page {
+        let _ = writeln!(self.h, "<pre>{}</pre>", esc(text));
+        self
+    }
+
+    /// An SVG document, inline (the host's own plots).
+    pub fn svg(&mut self, svg: &str) -> &mut Page {
+        if let Some(i) = svg.find("<svg") {
+            let _ = writeln!(self.h, "<div class=\"plot\">{}</div>", &svg[i..]);
+        }
+        self
+    }
+
+    /// Writes the page as `path`.
+    pub fn write_to(&mut self, path: &Path) -> std::io::Result<()> {
+        self.h += "</body></html>\n";
+        std::fs::write(path, &self.h)
+    }
+
     /// A table.
     pub fn table(&mut self, t: &comfy_table::Table) -> &mut Page {
         self.h += &table_html(t);
