@@ -247,6 +247,10 @@ impl Page {
     }
 }
 
+/// The most images a run's page embeds (the rest stay in `images/`, and the page says how
+/// many).
+pub const MAX_IMAGES: usize = 60;
+
 /// What the four panels of a diff strip are.
 pub const DIFF_LEGEND: &str = "reference | mask (red: a channel more than 1 off, grey: less, white: equal) | heat map of each pixel's largest channel difference (white: none, to dark red: the image's largest) | output";
 
@@ -357,16 +361,37 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
 
     h += &plots_html(run_dir);
 
-    let images: Vec<&Row> = rows
+    let mut images: Vec<&Row> = rows
         .iter()
         .filter(|r| r.label.suite == crate::measure::Suite::Render && r.image.is_some())
         .collect();
+    // A large run's page stays a few MB: the diffs first (worst error first), then the other
+    // frames, up to MAX_IMAGES; the rest are only in images/.
+    let diff_of = |r: &Row| {
+        r.image
+            .as_deref()
+            .is_some_and(|i| run_dir.join(i).with_extension("diff.png").is_file())
+    };
+    images.sort_by(|a, b| {
+        let e = |r: &Row| r.accuracy.as_ref().map_or(0.0, |a| a.mae);
+        diff_of(b).cmp(&diff_of(a)).then(e(b).total_cmp(&e(a)))
+    });
+    let left_out = images.len().saturating_sub(MAX_IMAGES);
+    images.truncate(MAX_IMAGES);
     if !images.is_empty() {
         let _ = writeln!(
             h,
             "<h2>Images</h2>\n<p>The last frame of each render job; where the host wrote one, \
-             the diff against the reference instead: {}.</p>",
-            esc(DIFF_LEGEND)
+             the diff against the reference instead: {}.{}</p>",
+            esc(DIFF_LEGEND),
+            if left_out > 0 {
+                format!(
+                    " The {MAX_IMAGES} shown are the diffs, worst first, then the frames with \
+                     the largest error; {left_out} more are only in images/."
+                )
+            } else {
+                String::new()
+            }
         );
         for r in images {
             let rel = r.image.as_deref().expect("filtered");
