@@ -43,7 +43,8 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
     }
     if let Some(path) = &args.report {
         let text = crate::report::compare::render(&c, th, false);
-        let svg = crate::report::charts::compare_chart(&c, th.time).map_err(anyhow::Error::msg)?;
+        let svg =
+            crate::report::suitecharts::compare_chart(&c, th.time).map_err(anyhow::Error::msg)?;
         crate::report::html::Page::new(
             &new_info,
             &format!("vgpu-bench compare {} -> {}", old.display(), new.display()),

@@ -21,6 +21,10 @@ pub mod html;
 
 pub mod plot;
 pub mod charts;
+pub mod tesscharts;
+pub mod suitecharts;
+pub mod table;
+pub mod summary;
 
 pub mod compare;
 

@@ -297,6 +297,30 @@ pub fn accuracy_cost_chart(path: &Path, series: &[(String, Vec<CostPoint>)]) -> 
     root.present().map_err(|e| e.to_string())
 }
 
+/// Ten distinguishable colours (Tableau 10), one per renderer or series.
+pub const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// A tick label with enough digits to tell the ticks apart.
+pub(crate) fn tick_label(v: &f64) -> String {
+    if *v >= 1000.0 {
+        format!("{:.0}", v)
+    } else {
+        let digits = (1 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+        format!("{v:.digits$}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

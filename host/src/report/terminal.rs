@@ -5,7 +5,10 @@ use std::io::IsTerminal;
 use crate::analyze::fit::{scaling_fits, THESIS_FITS};
 use crate::measure::Row;
 use crate::report::csvfiles::{counter, ms, scaling_points};
+use crate::report::summary::{job_line, scene_summary_table, wall_line};
 use crate::report::sweep::{identical_settings, sweep_points, SweepPoint};
+pub(crate) use crate::report::table::short;
+pub use crate::report::table::{new_table, table};
 use crate::run::event::{Event, Reporter};
 use std::collections::BTreeMap;
 
@@ -276,34 +279,6 @@ pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
     out
 }
 
-/// An empty table in the house style: box-drawing lines fitted to the terminal's width on a
-/// terminal; plain ASCII, as wide as its content, when stdout is a pipe, a file or a CI log.
-pub fn new_table() -> comfy_table::Table {
-    let mut t = comfy_table::Table::new();
-    if std::io::stdout().is_terminal() {
-        t.load_preset(comfy_table::presets::UTF8_FULL_CONDENSED);
-        t.set_content_arrangement(comfy_table::ContentArrangement::Dynamic);
-    } else {
-        t.load_preset(comfy_table::presets::ASCII_FULL_CONDENSED);
-    }
-    t
-}
-
-/// An empty table in the house style with `header`.
-pub fn table(header: &[&str]) -> comfy_table::Table {
-    let mut t = new_table();
-    t.set_header(header.iter().copied());
-    t
-}
-
-pub(crate) fn short(status: &str) -> String {
-    if status.chars().count() > 60 {
-        status.chars().take(57).collect::<String>() + "..."
-    } else {
-        status.to_string()
-    }
-}
-
 /// The tessellation table: one line per (tessellator, scene) of the `tessellate` suite.
 pub fn tessellation_table(rows: &[Row]) -> comfy_table::Table {
     let mut t = table(&[
@@ -525,62 +500,6 @@ pub fn status_counts(rows: &[Row]) -> Vec<String> {
         .collect()
 }
 
-/// Where the run's time went: wall time of the jobs per plugin, largest first.
-pub fn wall_line(rows: &[Row]) -> Option<String> {
-    let mut by: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
-    for r in rows {
-        if let Some(ns) = r.wall_ns {
-            let e = by.entry(r.label.plugin.as_str()).or_default();
-            e.0 += ns as f64 / 1e9;
-            e.1 += 1;
-        }
-    }
-    if by.is_empty() {
-        return None;
-    }
-    let mut v: Vec<(&str, (f64, usize))> = by.into_iter().collect();
-    v.sort_by(|a, b| b.1 .0.total_cmp(&a.1 .0));
-    let total: f64 = v.iter().map(|x| x.1 .0).sum();
-    let parts: Vec<String> = v
-        .iter()
-        .map(|(p, (s, n))| format!("{p} {s:.1} s ({n} jobs)"))
-        .collect();
-    Some(format!("job time {total:.1} s: {}", parts.join(", ")))
-}
-
-/// A finished job as one plain line for logs: `[12/160] resvg tiger.svg render: ok, wet
-/// median 1.234 ms`.
-pub fn job_line(r: &Row, done: usize, total: usize) -> String {
-    let mut what = format!(
-        "{} {} {}",
-        r.label.plugin,
-        r.label.scene,
-        r.label.suite.as_str()
-    );
-    if let Some(s) = &r.label.setting {
-        what += &format!(" [{s}]");
-    } else if !r.label.knobs.is_empty() && r.label.suite == crate::measure::Suite::Sweep {
-        let k: Vec<String> = r
-            .label
-            .knobs
-            .iter()
-            .map(|(k, v)| format!("{k}={v}"))
-            .collect();
-        what += &format!(" [{}]", k.join(","));
-    }
-    let figure = match (&r.wet, &r.tessellate) {
-        (Some(w), _) => format!(", wet median {:.3} ms", w.median / 1e6),
-        (None, Some(t)) => format!(", tessellation median {:.3} ms", t.median / 1e6),
-        _ => String::new(),
-    };
-    let status = if crate::out::verbose() {
-        r.status.clone()
-    } else {
-        short(&r.status)
-    };
-    format!("[{done}/{total}] {what}: {status}{figure}")
-}
-
 impl Reporter for TerminalReporter {
     fn event(&mut self, event: &Event<'_>) {
         match event {
@@ -652,70 +571,4 @@ impl Reporter for TerminalReporter {
             }
         }
     }
-}
-
-/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
-/// median with its interval, the most accurate renderer and its mean error, and the renderers
-/// that drew a wrong image.
-pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
-    let mut t = table(&[
-        "scene",
-        "fastest right frame",
-        "wet median ms (95% CI)",
-        "most accurate",
-        "mean error %",
-        "wrong image",
-    ]);
-    let mut by_scene: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
-    for r in rows
-        .iter()
-        .filter(|r| r.label.suite == crate::measure::Suite::Render && r.is_ok())
-    {
-        by_scene.entry(&r.label.scene).or_default().push(r);
-    }
-    for (scene, rs) in by_scene {
-        let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
-        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
-            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
-            m(a).total_cmp(&m(b))
-        });
-        let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
-            let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
-            e(a).total_cmp(&e(b))
-        });
-        let wrong: Vec<&str> = rs
-            .iter()
-            .filter(|r| r.wrong_image().is_some())
-            .map(|r| r.label.plugin.as_str())
-            .collect();
-        t.add_row([
-            scene.to_string(),
-            fastest
-                .map(|r| {
-                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
-                    format!("{}{noisy}", r.label.plugin)
-                })
-                .unwrap_or_else(|| "-".into()),
-            fastest
-                .and_then(|r| r.wet.as_ref())
-                .map(|w| {
-                    format!(
-                        "{:.3} ({:.3}..{:.3})",
-                        w.median / 1e6,
-                        w.median_ci_low / 1e6,
-                        w.median_ci_high / 1e6
-                    )
-                })
-                .unwrap_or_else(|| "-".into()),
-            accurate
-                .map(|r| r.label.plugin.clone())
-                .unwrap_or_else(|| "-".into()),
-            accurate
-                .and_then(|r| r.accuracy.as_ref())
-                .map(|a| format!("{:.3}", a.mae_fraction() * 100.0))
-                .unwrap_or_else(|| "-".into()),
-            wrong.join(", "),
-        ]);
-    }
-    t
 }

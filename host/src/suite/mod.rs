@@ -38,6 +38,7 @@ use crate::run::runner::{RunOptions, Runner};
 
 pub mod options;
 pub mod standard;
+pub mod runinfo;
 pub mod tessellation;
 pub mod conformance;
 pub mod effects;

@@ -480,8 +480,12 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     );
     crate::outln!("{rule}");
     std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::report::charts::stability_grid(&run_dir.join("plots/stability.svg"), &table, &names)
-        .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    crate::report::suitecharts::stability_grid(
+        &run_dir.join("plots/stability.svg"),
+        &table,
+        &names,
+    )
+    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     let info = finish_run_info(info, &run_dir)?;
     let report =
         crate::report::html::Page::new(&info, &format!("vgpu-bench stability {}", info.run_id))

@@ -16,14 +16,13 @@ use crate::machine::MachineInfo;
 use crate::report::create_run_dir;
 use crate::report::files::FileReporter;
 use crate::report::terminal::TerminalReporter;
-use crate::report::{self, RunInfo, SceneRecord};
+use crate::report::{self, RunInfo};
 use crate::run::event::Fanout;
 use crate::run::plan::{self, PlanOptions};
 use crate::run::protocol::SampleCounts;
 use crate::run::runner::{RunOptions, Runner};
 use crate::scene::generate::{self, Primitive};
 use crate::suite::options::*;
-use crate::suite::plugin_records;
 use crate::suite::tessellation::*;
 
 /// `host run`.
@@ -451,7 +450,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let info = new_run_info(run_id, args, machine, &renderers, &scenes)?;
+            let info = args.new_run_info(run_id, machine, &renderers, &scenes)?;
             (run_dir, info, Vec::new())
         }
     };
@@ -625,78 +624,4 @@ pub fn sweep_values(kind: &vgpu_plugin_api::KnobKind, name: &str) -> Vec<String>
             }
         }
     }
-}
-
-pub(crate) fn new_run_info(
-    run_id: String,
-    args: &RunArgs,
-    machine: MachineInfo,
-    renderers: &[crate::load::LoadedPlugin],
-    scenes: &[plan::SceneEntry],
-) -> Result<RunInfo> {
-    Ok(RunInfo {
-        schema_version: crate::report::SCHEMA_VERSION,
-        host_cost: None,
-        run_id,
-        state: "running".into(),
-        host_version: crate::HOST_VERSION.into(),
-        abi_version: vgpu_plugin_api::ABI_VERSION.into(),
-        git_revision: crate::git_revision(),
-        started: chrono::Utc::now().to_rfc3339(),
-        finished: None,
-        command: std::env::args().collect(),
-        args: serde_json::to_value(args)?,
-        machine,
-        options: [
-            (
-                "frames",
-                args.frames.map_or_else(
-                    || format!("adaptive (at most 200, {} precision)", args.precision),
-                    |n| n.to_string(),
-                ),
-            ),
-            (
-                "dry",
-                args.dry
-                    .map_or_else(|| "adaptive (at most 30)".to_string(), |n| n.to_string()),
-            ),
-            ("warmup", args.warmup.to_string()),
-            ("size", args.size.to_string()),
-            ("timeout_s", args.timeout.to_string()),
-        ]
-        .into_iter()
-        .map(|(k, v)| (k.to_string(), v))
-        .collect(),
-        plugins: renderers
-            .iter()
-            .flat_map(|p| plugin_records(p, &args.knobs))
-            .collect(),
-        scenes: scenes
-            .iter()
-            .map(|s| SceneRecord {
-                name: s.name.clone(),
-                path: s.path.clone(),
-                status: match &s.loaded {
-                    Ok(_) => "ok".into(),
-                    Err(e) => format!("error: {e}"),
-                },
-                features: s
-                    .loaded
-                    .as_ref()
-                    .map(|l| l.scene.features.names())
-                    .unwrap_or_default(),
-                paths: s.loaded.as_ref().map(|l| l.scene.paths.len()).unwrap_or(0),
-                commands: s
-                    .loaded
-                    .as_ref()
-                    .map(|l| l.scene.commands.len())
-                    .unwrap_or(0),
-                size: s
-                    .loaded
-                    .as_ref()
-                    .ok()
-                    .map(|l| (l.scene.width, l.scene.height)),
-            })
-            .collect(),
-    })
 }

@@ -1,0 +1,129 @@
+//! One-line and one-table summaries of a run: a finished job's log line, where the run's time
+//! went, and the per-scene summary (the fastest right frame, the most accurate).
+
+use std::collections::BTreeMap;
+
+use crate::measure::Row;
+use crate::report::table::{short, table};
+
+/// Where the run's time went: wall time of the jobs per plugin, largest first.
+pub fn wall_line(rows: &[Row]) -> Option<String> {
+    let mut by: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
+    for r in rows {
+        if let Some(ns) = r.wall_ns {
+            let e = by.entry(r.label.plugin.as_str()).or_default();
+            e.0 += ns as f64 / 1e9;
+            e.1 += 1;
+        }
+    }
+    if by.is_empty() {
+        return None;
+    }
+    let mut v: Vec<(&str, (f64, usize))> = by.into_iter().collect();
+    v.sort_by(|a, b| b.1 .0.total_cmp(&a.1 .0));
+    let total: f64 = v.iter().map(|x| x.1 .0).sum();
+    let parts: Vec<String> = v
+        .iter()
+        .map(|(p, (s, n))| format!("{p} {s:.1} s ({n} jobs)"))
+        .collect();
+    Some(format!("job time {total:.1} s: {}", parts.join(", ")))
+}
+
+/// A finished job as one plain line for logs: `[12/160] resvg tiger.svg render: ok, wet
+/// median 1.234 ms`.
+pub fn job_line(r: &Row, done: usize, total: usize) -> String {
+    let mut what = format!(
+        "{} {} {}",
+        r.label.plugin,
+        r.label.scene,
+        r.label.suite.as_str()
+    );
+    if let Some(s) = &r.label.setting {
+        what += &format!(" [{s}]");
+    } else if !r.label.knobs.is_empty() && r.label.suite == crate::measure::Suite::Sweep {
+        let k: Vec<String> = r
+            .label
+            .knobs
+            .iter()
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        what += &format!(" [{}]", k.join(","));
+    }
+    let figure = match (&r.wet, &r.tessellate) {
+        (Some(w), _) => format!(", wet median {:.3} ms", w.median / 1e6),
+        (None, Some(t)) => format!(", tessellation median {:.3} ms", t.median / 1e6),
+        _ => String::new(),
+    };
+    let status = if crate::out::verbose() {
+        r.status.clone()
+    } else {
+        short(&r.status)
+    };
+    format!("[{done}/{total}] {what}: {status}{figure}")
+}
+
+/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
+/// median with its interval, the most accurate renderer and its mean error, and the renderers
+/// that drew a wrong image.
+pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
+    let mut t = table(&[
+        "scene",
+        "fastest right frame",
+        "wet median ms (95% CI)",
+        "most accurate",
+        "mean error %",
+        "wrong image",
+    ]);
+    let mut by_scene: BTreeMap<&str, Vec<&Row>> = BTreeMap::new();
+    for r in rows
+        .iter()
+        .filter(|r| r.label.suite == crate::measure::Suite::Render && r.is_ok())
+    {
+        by_scene.entry(&r.label.scene).or_default().push(r);
+    }
+    for (scene, rs) in by_scene {
+        let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
+        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
+            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
+            m(a).total_cmp(&m(b))
+        });
+        let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
+            let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
+            e(a).total_cmp(&e(b))
+        });
+        let wrong: Vec<&str> = rs
+            .iter()
+            .filter(|r| r.wrong_image().is_some())
+            .map(|r| r.label.plugin.as_str())
+            .collect();
+        t.add_row([
+            scene.to_string(),
+            fastest
+                .map(|r| {
+                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
+                    format!("{}{noisy}", r.label.plugin)
+                })
+                .unwrap_or_else(|| "-".into()),
+            fastest
+                .and_then(|r| r.wet.as_ref())
+                .map(|w| {
+                    format!(
+                        "{:.3} ({:.3}..{:.3})",
+                        w.median / 1e6,
+                        w.median_ci_low / 1e6,
+                        w.median_ci_high / 1e6
+                    )
+                })
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .map(|r| r.label.plugin.clone())
+                .unwrap_or_else(|| "-".into()),
+            accurate
+                .and_then(|r| r.accuracy.as_ref())
+                .map(|a| format!("{:.3}", a.mae_fraction() * 100.0))
+                .unwrap_or_else(|| "-".into()),
+            wrong.join(", "),
+        ]);
+    }
+    t
+}
