@@ -10,7 +10,7 @@ use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 
 use crate::measure::{Row, Suite};
-use crate::report::plot::{log_ticks, tick_label, PALETTE};
+use crate::report::plot::{log_ticks, row_label, tick_label, PALETTE};
 
 /// One renderer's figure on one scene.
 #[derive(Clone, Debug)]
@@ -239,14 +239,7 @@ pub fn frames_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
         .configure_mesh()
         .disable_y_mesh()
         .y_labels(n * 2 + 1)
-        .y_label_formatter(&|y| {
-            let i = y.floor() as usize;
-            if (y - i as f64 - 0.5).abs() < 1e-6 && i < n {
-                labels[n - 1 - i].clone()
-            } else {
-                String::new()
-            }
-        })
+        .y_label_formatter(&|y| row_label(&labels, *y))
         .x_label_formatter(&tick_label)
         .x_desc("frame time (ms, log scale)")
         .label_style(("sans-serif", 11))

@@ -321,6 +321,18 @@ pub(crate) fn tick_label(v: &f64) -> String {
     }
 }
 
+/// The label of a chart with one row per item, top to bottom: `labels[k]` at the centre of
+/// row k (y = n - 1 - k + 0.5), nothing at other ticks.
+pub(crate) fn row_label(labels: &[String], y: f64) -> String {
+    let n = labels.len();
+    let i = y.floor() as usize;
+    if (y - i as f64 - 0.5).abs() < 1e-6 && i < n {
+        labels[n - 1 - i].clone()
+    } else {
+        String::new()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -8,7 +8,7 @@ use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 
 use crate::report::plot::log_ticks;
-use crate::report::plot::tick_label;
+use crate::report::plot::{row_label, tick_label};
 
 /// The colour of a stability verdict: green stable, orange inaccurate, red failed, grey
 /// unsupported or skipped.
@@ -153,14 +153,7 @@ pub fn compare_chart(
             .configure_mesh()
             .disable_y_mesh()
             .y_labels(n * 2 + 1)
-            .y_label_formatter(&|y| {
-                let i = y.floor() as usize;
-                if (y - i as f64 - 0.5).abs() < 1e-6 && i < n {
-                    labels[n - 1 - i].clone()
-                } else {
-                    String::new()
-                }
-            })
+            .y_label_formatter(&|y| row_label(&labels, *y))
             .x_label_formatter(&tick_label)
             .x_desc("new / old (log scale)")
             .label_style(("sans-serif", 10))
