@@ -220,3 +220,83 @@ fn regression_zero_length_gradient_paints_its_last_stop() {
         "blue, the last stop"
     );
 }
+
+#[test]
+fn a_gpu_renderer_on_a_software_adapter_has_its_sweep_skipped_unless_asked() {
+    let scenes = scene_dir(&[], &[("star.svg", EVENODD.as_bytes())]);
+    let out = tempfile::tempdir().unwrap();
+    let base = [
+        "run",
+        "--plugin",
+        "wgpu-tess",
+        "--suite",
+        "render",
+        "--suite",
+        "sweep",
+        "--assets",
+        scenes.path().to_str().unwrap(),
+        "--frames",
+        "2",
+        "--dry",
+        "1",
+        "--size",
+        "64",
+        "--no-host-cost",
+        "--out",
+        out.path().to_str().unwrap(),
+    ];
+    let run = host(&[&base[..], &["--name", "plain"]].concat(), None);
+    run.ok();
+    let rows = rows_of(&out.path().join("plain"));
+    let render = row(&rows, "wgpu-tess", "star.svg");
+    let software = render["device"]["device_type"] == "Cpu"
+        || render["device"]["adapter"]
+            .as_str()
+            .is_some_and(|a| a.contains("llvmpipe"));
+    if !render["status"].as_str().unwrap().starts_with("ok") || !software {
+        eprintln!(
+            "skipped: wgpu-tess is not on a software adapter here ({})",
+            render["device"]
+        );
+        return;
+    }
+    let sweep: Vec<_> = rows.iter().filter(|r| r["suite"] == "sweep").collect();
+    // The render suite's own setting reuses its row; every other setting is skipped.
+    let reused = sweep
+        .iter()
+        .filter(|r| r["device"]["measured_as"].is_string())
+        .count();
+    assert!(reused >= 1, "{sweep:?}");
+    let skipped: Vec<_> = sweep
+        .iter()
+        .filter(|r| r["status"].as_str().unwrap().contains("software adapter"))
+        .collect();
+    assert_eq!(skipped.len() + reused, sweep.len(), "{sweep:?}");
+    assert!(
+        run.stderr()
+            .contains("wgpu-tess runs on a software adapter")
+            && run.stderr().contains("--software-sweep"),
+        "{}",
+        run.stderr()
+    );
+    // Asked for, the settings run.
+    host(
+        &[&base[..], &["--name", "asked", "--software-sweep"]].concat(),
+        None,
+    )
+    .ok();
+    let rows = rows_of(&out.path().join("asked"));
+    assert!(!rows
+        .iter()
+        .any(|r| r["status"].as_str().unwrap().contains("software adapter")));
+    assert!(
+        rows.iter()
+            .filter(|r| r["suite"] == "sweep" && r["status"] == "ok")
+            .count()
+            > reused
+    );
+}
+
+fn rows_of(dir: &Path) -> Vec<serde_json::Value> {
+    rows(dir)
+}

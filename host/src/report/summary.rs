@@ -9,7 +9,11 @@ use crate::report::table::{short, table};
 /// Where the run's time went: wall time of the jobs per plugin, largest first.
 pub fn wall_line(rows: &[Row]) -> Option<String> {
     let mut by: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
-    for r in rows {
+    // A reused row (a sweep's default point) was measured once, under its first job.
+    for r in rows
+        .iter()
+        .filter(|r| !r.device.contains_key("measured_as"))
+    {
         if let Some(ns) = r.wall_ns {
             let e = by.entry(r.label.plugin.as_str()).or_default();
             e.0 += ns as f64 / 1e9;

@@ -143,6 +143,34 @@ pub struct Job {
     /// The same measurement as this earlier job (a sweep's default point is the render
     /// suite's row): its row is reused, relabelled, instead of measuring twice.
     pub same_as: Option<crate::run::protocol::JobId>,
+    /// A sweep point of a GPU renderer: skipped when the renderer's earlier rows say it ran
+    /// on a software adapter (llvmpipe, lavapipe, SwiftShader), whose times are the CPU's.
+    pub skip_on_software: bool,
+}
+
+/// The adapter's name when a row's device facts say it is a software rasteriser (a CPU
+/// posing as a GPU: Mesa's llvmpipe/lavapipe/softpipe, SwiftShader, Microsoft's WARP).
+pub fn software_adapter(device: &std::collections::BTreeMap<String, String>) -> Option<String> {
+    let adapter = device.get("adapter").map(String::as_str).unwrap_or("");
+    let named = [
+        "llvmpipe",
+        "lavapipe",
+        "softpipe",
+        "swiftshader",
+        "basic render",
+    ]
+    .iter()
+    .any(|n| adapter.to_ascii_lowercase().contains(n));
+    let cpu = device
+        .get("device_type")
+        .is_some_and(|t| t.eq_ignore_ascii_case("cpu"));
+    (named || cpu).then(|| {
+        if adapter.is_empty() {
+            "a CPU device".to_string()
+        } else {
+            adapter.to_string()
+        }
+    })
 }
 
 /// Knob values from the command line: `name=value`.
@@ -326,6 +354,7 @@ pub fn plan_render(
                 settled,
                 same_as: None,
                 samples: None,
+                skip_on_software: false,
             });
         }
     }
@@ -431,6 +460,7 @@ pub fn plan_tessellation(
                     settled,
                     same_as: None,
                     samples: None,
+                    skip_on_software: false,
                 });
             }
         }
@@ -447,4 +477,32 @@ pub fn sandbox_for(
 ) -> crate::run::sandbox::Setting {
     let paths: Vec<std::path::PathBuf> = scenes.iter().map(|e| e.path.clone()).collect();
     crate::run::sandbox::Setting::for_run(crate::run::sandbox::disabled(), &paths, options)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::software_adapter;
+
+    #[test]
+    fn software_adapters_are_recognised_by_name_or_device_type() {
+        let facts = |pairs: &[(&str, &str)]| {
+            pairs
+                .iter()
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+                .collect::<std::collections::BTreeMap<_, _>>()
+        };
+        let lavapipe = facts(&[("adapter", "llvmpipe (LLVM 15.0.6, 256 bits)")]);
+        assert_eq!(
+            software_adapter(&lavapipe).as_deref(),
+            Some("llvmpipe (LLVM 15.0.6, 256 bits)")
+        );
+        let typed = facts(&[("device_type", "Cpu")]);
+        assert_eq!(software_adapter(&typed).as_deref(), Some("a CPU device"));
+        let real = facts(&[
+            ("adapter", "NVIDIA H100 80GB HBM3"),
+            ("device_type", "DiscreteGpu"),
+        ]);
+        assert_eq!(software_adapter(&real), None);
+        assert_eq!(software_adapter(&facts(&[])), None);
+    }
 }

@@ -513,7 +513,9 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     let cold_ns = nanos(t);
     drop(g);
     let mut warm_ns = Vec::with_capacity(job.warmup);
-    for _ in 0..job.warmup {
+    // A call that alone took a tenth of the budget (100k primitives) was its own warm-up.
+    let slow = job.budget_ms > 0 && cold_ns / 1_000_000 > job.budget_ms / 10;
+    for _ in 0..if slow { 0 } else { job.warmup } {
         if started.elapsed() > budget / 4 {
             break;
         }

@@ -52,7 +52,7 @@ pub struct RunArgs {
     pub warmup: usize,
     /// Seconds a render job may spend sampling after its cold frame before it stops early
     /// (keeping at least 3 dry and 5 wet samples; the row says `capped (time)`); 0: no limit.
-    /// Default: 1.5 s with adaptive sampling, none with `--frames`.
+    /// Default: 1 s with adaptive sampling, none with `--frames`.
     #[arg(long, value_name = "S", value_parser = parse_positive)]
     pub job_budget: Option<f64>,
     /// Longest side of the output in pixels.
@@ -91,7 +91,7 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 2)]
     pub tess_warmup: usize,
     /// Milliseconds after which a tessellation job stops sampling (it takes at least 5).
-    #[arg(long, default_value_t = 600, value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..))]
     pub tess_budget_ms: u64,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
     /// job's round trip through a worker, resvg in-process vs worker on the tiger).
@@ -120,6 +120,12 @@ pub struct RunArgs {
     #[arg(long, value_name = "RUN_DIR|NAME")]
     #[serde(skip)]
     pub resume: Option<PathBuf>,
+    /// Sweep GPU renderers that run on a software adapter (llvmpipe, lavapipe) too. By
+    /// default their sweep points past the render suite's setting are skipped there: they
+    /// would time the CPU, at seconds per frame.
+    #[arg(long)]
+    #[serde(default)]
+    pub software_sweep: bool,
     /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
     /// `<out>/latest` always points at the newest run.
     #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
@@ -139,7 +145,7 @@ impl RunArgs {
             budget_ms: match (self.job_budget, fixed) {
                 (Some(_), _) => self.job_budget_ms(),
                 (None, true) => 0,
-                (None, false) => 1500,
+                (None, false) => 1000,
             },
             target_ci: if fixed { 0.0 } else { self.precision.max(0.0) },
         }
@@ -345,6 +351,12 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                                 0.0
                             },
                         });
+                        // A GPU renderer's sweep on a software adapter times llvmpipe, not
+                        // the renderer's trade-off: skipped once its render rows show one.
+                        job.skip_on_software = !reuse
+                            && suites.render
+                            && !args.software_sweep
+                            && info.kind == vgpu_plugin_api::RendererKind::GPU;
                         job.label.setting = Some(format!("{}={value}", spec.name));
                         planned.push(job);
                     }

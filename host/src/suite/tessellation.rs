@@ -53,8 +53,7 @@ pub(crate) fn generated_scenes(
     scenes: &mut Vec<plan::SceneEntry>,
 ) -> Result<Vec<usize>> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    let mut files = vec![];
-    let mut meta = vec![];
+    let mut todo = vec![];
     for &(kind, layout) in kinds {
         let mut seen = std::collections::BTreeSet::new();
         for &n in counts {
@@ -63,24 +62,31 @@ pub(crate) fn generated_scenes(
             if drawn == 0 || !seen.insert(drawn) {
                 continue;
             }
-            let label = plan::primitive_label(kind, layout);
-            let path = dir.join(format!("{label}-{drawn}.svg"));
-            let options = GenerateOptions {
-                layout,
-                ..GenerateOptions::new(kind, drawn, seed)
-            };
-            std::fs::write(&path, generate::generate(&options))
-                .with_context(|| format!("cannot write {}", path.display()))?;
-            let name = format!(
-                "{}/{label}-{drawn}.svg",
-                dir.file_name().unwrap_or_default().to_string_lossy(),
-            );
-            files.push((name, path));
-            meta.push((kind, drawn, layout));
+            todo.push((kind, drawn, layout));
         }
     }
+    // Writing the files times nothing: on every core.
+    let written = crate::analyze::par_map(&todo, |&(kind, drawn, layout)| {
+        let label = plan::primitive_label(kind, layout);
+        let path = dir.join(format!("{label}-{drawn}.svg"));
+        let options = GenerateOptions {
+            layout,
+            ..GenerateOptions::new(kind, drawn, seed)
+        };
+        std::fs::write(&path, generate::generate(&options))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        let name = format!(
+            "{}/{label}-{drawn}.svg",
+            dir.file_name().unwrap_or_default().to_string_lossy(),
+        );
+        Ok((name, path))
+    });
+    let files = written.into_iter().collect::<Result<Vec<_>>>()?;
+    let meta = todo;
     let first = scenes.len();
-    let mut loaded = plan::load_scenes(&files, &scene_args.options());
+    // Parsed on every core too: a generated scene's parse and lowering times are measured
+    // beside one other parse (the scaling suite times the tessellator's call, not these).
+    let mut loaded = plan::load_scenes_parallel(&files, &scene_args.options());
     for (entry, m) in loaded.iter_mut().zip(meta) {
         entry.generated = Some(m);
     }

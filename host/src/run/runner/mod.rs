@@ -353,7 +353,14 @@ impl<'a> Runner<'a> {
                 warmup: self.options.tess_warmup,
                 samples: self.options.tess_samples.max(1),
                 budget_ms: self.options.tess_budget_ms,
-                target_ci: self.options.tess_target_ci,
+                // A scaling point is one of many a fit weighs: 3% is enough there.
+                target_ci: if job.label.suite == crate::measure::Suite::Scaling
+                    && self.options.tess_target_ci > 0.0
+                {
+                    self.options.tess_target_ci.max(0.03)
+                } else {
+                    self.options.tess_target_ci
+                },
                 return_meshes: measure_error,
             }),
         };
@@ -551,7 +558,28 @@ impl<'a> Runner<'a> {
                     ))
                 })
             });
-            let settled = job.settled.clone().or(over_cap);
+            let on_software = if job.skip_on_software {
+                rows.iter()
+                    .filter(|r| r.label.plugin == job.label.plugin)
+                    .find_map(|r| crate::run::plan::software_adapter(&r.device))
+            } else {
+                None
+            };
+            let software_skip = on_software.map(|adapter| {
+                if warned.insert(format!("software {}", job.label.plugin)) {
+                    reporter.event(&Event::Warned {
+                        message: &format!(
+                            "sweep: {} runs on a software adapter ({adapter}): its settings \
+                             past the render suite's are skipped (--software-sweep runs them)",
+                            job.label.plugin
+                        ),
+                    });
+                }
+                Status::Skipped(format!(
+                    "a GPU renderer on a software adapter ({adapter}); --software-sweep runs it"
+                ))
+            });
+            let settled = job.settled.clone().or(over_cap).or(software_skip);
             let started = std::time::Instant::now();
             let mut row = match &settled {
                 Some(status) => Row::failed(job.label.clone(), status, None),
