@@ -7,6 +7,9 @@ use serde::{Deserialize, Serialize};
 /// What the machine is.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct MachineInfo {
+    /// The machine's name (its host name, or `--machine NAME`).
+    #[serde(default)]
+    pub name: String,
     /// CPU model.
     pub cpu: String,
     /// Physical cores, where known.
@@ -39,6 +42,7 @@ impl MachineInfo {
             .filter(|b| !b.is_empty())
             .unwrap_or_else(|| "unknown".into());
         MachineInfo {
+            name: System::host_name().unwrap_or_else(|| "unknown".into()),
             cpu,
             physical_cores: sys.physical_core_count(),
             logical_cpus: sys.cpus().len(),

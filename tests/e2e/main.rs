@@ -15,6 +15,7 @@ mod list;
 mod monitors;
 mod nvtx;
 mod overhead;
+mod partition;
 mod pathfinder;
 mod report;
 mod run;

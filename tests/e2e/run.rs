@@ -248,7 +248,10 @@ fn anti_alias_knob_changes_the_image() {
 
 /// Runs `host args` with its stdout (and stderr when `both`) read by a pipe that closes after
 /// the first line, as `host ... | head -1` does.
-fn host_into_closed_pipe(args: &[&str], both: bool) -> (std::process::ExitStatus, String) {
+pub(crate) fn host_into_closed_pipe(
+    args: &[&str],
+    both: bool,
+) -> (std::process::ExitStatus, String) {
     use std::io::BufRead;
     let mut cmd = std::process::Command::new(crate::support::host_bin());
     cmd.current_dir(crate::support::root())

@@ -509,7 +509,45 @@ fn every_results_file_has_the_columns_the_readme_lists() {
     assert_eq!(r.code(), Some(0), "{}", r.stderr());
     check_header(&compare, "compare --csv", &docs);
     check_header(&base, "baseline.csv", &docs);
+    // The same plan on a second "machine", merged side by side with the first.
+    let run_args = [
+        "run",
+        "--plugin",
+        "resvg",
+        "--assets",
+        s,
+        "--frames",
+        "3",
+        "--dry",
+        "1",
+        "--suite",
+        "render",
+        "--no-host-cost",
+        "--out",
+    ];
+    let m = o("machines");
+    host(&[&run_args[..], &[&m, "--name", "a"]].concat(), None).ok();
+    host(
+        &[&run_args[..], &[&m, "--name", "b", "--machine", "other"]].concat(),
+        None,
+    )
+    .ok();
+    let merged = out.path().join("merged");
+    host(
+        &[
+            "merge",
+            merged.to_str().unwrap(),
+            &format!("{m}/a"),
+            &format!("{m}/b"),
+        ],
+        None,
+    )
+    .ok();
     let mut seen = std::collections::BTreeSet::from(["baseline.csv".to_string()]);
+    for name in ["side_by_side.csv", "machines.csv"] {
+        check_header(&merged.join(name), name, &docs);
+        seen.insert(name.to_string());
+    }
     for sub in ["run", "stability", "effects", "conformance"] {
         for dir in run_dirs(&out.path().join(sub)) {
             for e in std::fs::read_dir(&dir).unwrap() {

@@ -71,6 +71,9 @@ pub enum Commands {
     Compare(CompareArgs),
     /// Write (again) a run folder's self-contained `report.html`.
     Report(ReportArgs),
+    /// One run folder from the shards of one plan (`host run --partition K/N`), from one
+    /// machine or several (side by side).
+    Merge(crate::suite::merge::MergeArgs),
     /// Check a plugin file against the contract: loading, then one tiny scene per feature
     /// (declared ones must render close to the reference); exit 0 only when it passes.
     CheckPlugin(CheckPluginArgs),
@@ -238,6 +241,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
         Commands::Effects(args) => done(crate::suite::effects::run(&cli.plugins, &args)),
         Commands::Stability(args) => done(crate::suite::stability::run(&cli.plugins, &args)),
         Commands::Compare(args) => compare_runs(&args),
+        Commands::Merge(args) => crate::suite::merge::run(&args),
         Commands::Report(args) => {
             let info = RunInfo::read(&args.run_dir)?;
             let rows = crate::report::read_rows(&args.run_dir.join("measurements.jsonl"))?;

@@ -300,6 +300,17 @@ impl std::fmt::Display for Suite {
     }
 }
 
+/// Where a row of a merged run was measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Origin {
+    /// The machine's name.
+    pub machine: String,
+    /// The shard (`hash:2/3`, `1/1`).
+    pub shard: String,
+    /// The run folder it came from.
+    pub run: String,
+}
+
 /// One measured (or failed) job: a line of `measurements.jsonl`.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Row {
@@ -394,6 +405,9 @@ pub struct Row {
     /// init, every sample, readback and the host's checks (accuracy, audit).
     #[serde(default)]
     pub wall_ns: Option<u64>,
+    /// Where a merged row was measured (`host merge`): its machine, shard and run folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub origin: Option<Origin>,
 }
 
 /// How a render job's sample series ended.
@@ -523,6 +537,7 @@ impl Row {
             interference: None,
             frame_hash: None,
             wall_ns: None,
+            origin: None,
         }
     }
 

@@ -113,6 +113,38 @@ pub struct RunInfo {
     /// skips it).
     #[serde(default)]
     pub host_cost: Option<crate::report::HostCost>,
+    /// The plan this run is (a shard of): absent in runs from before partitions.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<PlanRecord>,
+    /// The runs `host merge` put together, when this one is a merge.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub merged: Vec<MergedRun>,
+}
+
+/// The plan of a run and its part of it.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct PlanRecord {
+    /// Plugins and versions, scenes and their contents, options and job keys, hashed.
+    pub fingerprint: String,
+    /// Jobs in the whole plan.
+    pub jobs: usize,
+    /// `1/1` for a whole run, else the shard (`hash:2/3`), or `merged`.
+    pub partition: String,
+    /// Jobs in this shard.
+    pub shard_jobs: usize,
+}
+
+/// One input of a merge.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct MergedRun {
+    /// The run folder.
+    pub dir: PathBuf,
+    /// Its machine's name.
+    pub machine: String,
+    /// Its shard.
+    pub partition: String,
+    /// Its rows.
+    pub rows: usize,
 }
 
 impl RunInfo {

@@ -38,6 +38,8 @@ use crate::run::runner::{RunOptions, Runner};
 
 pub mod options;
 pub mod standard;
+pub mod partition;
+pub mod merge;
 pub mod runinfo;
 pub mod tessellation;
 pub mod conformance;
@@ -142,6 +144,8 @@ pub(crate) fn tool_run_info(
     RunInfo {
         schema_version: crate::report::SCHEMA_VERSION,
         host_cost: None,
+        plan: None,
+        merged: Vec::new(),
         run_id,
         state: "running".into(),
         host_version: crate::HOST_VERSION.into(),

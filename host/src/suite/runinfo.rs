@@ -20,6 +20,8 @@ impl RunArgs {
         Ok(RunInfo {
             schema_version: crate::report::SCHEMA_VERSION,
             host_cost: None,
+            plan: None,
+            merged: Vec::new(),
             run_id,
             state: "running".into(),
             host_version: crate::HOST_VERSION.into(),

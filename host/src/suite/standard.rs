@@ -126,6 +126,16 @@ pub struct RunArgs {
     #[arg(long)]
     #[serde(default)]
     pub software_sweep: bool,
+    /// Run one shard of the plan: `K/N` or `hash:K/N` (by a stable hash of each job's key),
+    /// `count:K/N` (round-robin). Shards are disjoint and together are the whole plan;
+    /// `host merge` puts them back together.
+    #[arg(long, value_name = "K/N", value_parser = crate::suite::partition::parse_partition)]
+    #[serde(default)]
+    pub partition: Option<crate::suite::partition::Partition>,
+    /// The machine's name in `run.json` and in merged reports (default: the host name).
+    #[arg(long, value_name = "NAME")]
+    #[serde(default)]
+    pub machine: Option<String>,
     /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
     /// `<out>/latest` always points at the newest run.
     #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
@@ -427,17 +437,41 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     }
     let plugin_list = plugins.clone();
     let renderers = plugin_list;
-    let machine = MachineInfo::collect();
+    let plan_file = crate::suite::partition::PlanFile {
+        fingerprint: plan_fingerprint(args, &renderers, &scenes, &jobs)?,
+        jobs: jobs
+            .iter()
+            .map(|j| crate::suite::partition::PlannedJob {
+                job: j.label.job.0,
+                key: crate::suite::partition::job_key(j),
+            })
+            .collect(),
+    };
+    let plan_jobs = jobs.len();
+    if let Some(p) = args.partition {
+        jobs = crate::suite::partition::select(jobs, p);
+        crate::noteln!(
+            "host: partition {p}: {} of the plan's {plan_jobs} jobs",
+            jobs.len()
+        );
+    }
+    let mut machine = MachineInfo::collect();
+    if let Some(name) = &args.machine {
+        machine.name = name.clone();
+    }
     let memory_limit = args.memory_limit.bytes(machine.memory_bytes);
     let (run_dir, mut info, done) = match resumed.map(|info| (run_dir.clone(), info)) {
         Some((dir, mut info)) => {
             let done = report::read_rows(&dir.join("measurements.jsonl"))?;
             for row in &done {
-                let same = jobs.get(row.label.job.0 as usize).is_some_and(|j| {
-                    j.label.plugin == row.label.plugin
-                        && j.label.scene == row.label.scene
-                        && j.label.knobs == row.label.knobs
-                });
+                let same = jobs
+                    .iter()
+                    .find(|j| j.label.job == row.label.job)
+                    .is_some_and(|j| {
+                        j.label.plugin == row.label.plugin
+                            && j.label.scene == row.label.scene
+                            && j.label.knobs == row.label.knobs
+                    });
                 if !same {
                     bail!(
                         "cannot resume {}: job {} ({} / {}) is not in the plan any more (assets or plugins changed)",
@@ -462,7 +496,20 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
-            let info = args.new_run_info(run_id, machine, &renderers, &scenes)?;
+            let mut info = args.new_run_info(run_id, machine, &renderers, &scenes)?;
+            info.plan = Some(crate::report::PlanRecord {
+                fingerprint: plan_file.fingerprint.clone(),
+                jobs: plan_jobs,
+                partition: args
+                    .partition
+                    .map_or_else(|| "1/1".to_string(), |p| p.to_string()),
+                shard_jobs: jobs.len(),
+            });
+            std::fs::write(
+                run_dir.join("plan.json"),
+                serde_json::to_string_pretty(&plan_file)?,
+            )
+            .with_context(|| format!("cannot write {}/plan.json", run_dir.display()))?;
             (run_dir, info, Vec::new())
         }
     };
@@ -636,4 +683,56 @@ pub fn sweep_values(kind: &vgpu_plugin_api::KnobKind, name: &str) -> Vec<String>
             }
         }
     }
+}
+
+/// The plan's fingerprint ([`crate::suite::partition::fingerprint`]) from the options that
+/// shape it: not the run's name or folder, nor where the plugins and scenes lie.
+fn plan_fingerprint(
+    args: &RunArgs,
+    plugins: &[LoadedPlugin],
+    scenes: &[plan::SceneEntry],
+    jobs: &[crate::run::plan::Job],
+) -> Result<String> {
+    let mut options = serde_json::to_value(args)?;
+    if let Some(o) = options.as_object_mut() {
+        for k in [
+            "plugins",
+            "name",
+            "out",
+            "partition",
+            "machine",
+            "memory_limit",
+            "monitors",
+            "monitor_table",
+            "no_images",
+        ] {
+            o.remove(k);
+        }
+        if let Some(s) = o.get_mut("scenes").and_then(|s| s.as_object_mut()) {
+            for k in ["assets", "font_dirs", "resource_roots"] {
+                s.remove(k);
+            }
+        }
+    }
+    let names: Vec<(String, String)> = plugins
+        .iter()
+        .flat_map(|p| {
+            let r = p
+                .renderer
+                .as_ref()
+                .map(|i| (i.name.to_string(), i.version.to_string()));
+            let t = p
+                .tessellator
+                .as_ref()
+                .map(|i| (i.name.to_string(), i.version.to_string()));
+            r.into_iter().chain(t)
+        })
+        .collect();
+    let files: Vec<(String, &Path)> = scenes
+        .iter()
+        .map(|s| (s.name.clone(), s.path.as_path()))
+        .collect();
+    Ok(crate::suite::partition::fingerprint(
+        &names, &files, &options, jobs,
+    ))
 }

@@ -1,0 +1,497 @@
+//! `host merge OUT DIR...`: one run folder from the shards of one plan (`--partition K/N`),
+//! run on one machine or many. Every row is kept once, with its machine and shard; a shard
+//! of another plan, a missing shard, an unfinished shard or two shards holding the same job
+//! stop the merge with one line naming them. Several machines get a side-by-side table
+//! (renderer x scene x machine) with each machine's CPU and adapters.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+
+use crate::measure::{Origin, Row};
+use crate::report::{MergedRun, RunInfo};
+use crate::run::event::{Event, Reporter};
+use crate::suite::partition::PlanFile;
+
+/// Options of `host merge`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct MergeArgs {
+    /// The merged run folder to create (it must not exist, or be empty).
+    pub out: PathBuf,
+    /// Run folders: the shards of one plan, from one machine or several.
+    #[arg(required = true, num_args = 1..)]
+    pub dirs: Vec<PathBuf>,
+}
+
+/// One input run.
+struct Input {
+    dir: PathBuf,
+    info: RunInfo,
+    plan: PlanFile,
+    rows: Vec<Row>,
+}
+
+impl Input {
+    fn read(dir: &Path) -> Result<Input> {
+        let info = RunInfo::read(dir)?;
+        let plan: PlanFile = std::fs::read_to_string(dir.join("plan.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .with_context(|| {
+                format!(
+                    "{}: no plan.json (a run from before --partition, or not a `host run` folder)",
+                    dir.display()
+                )
+            })?;
+        let rows = crate::report::read_rows(&dir.join("measurements.jsonl"))?;
+        Ok(Input {
+            dir: dir.to_path_buf(),
+            info,
+            plan,
+            rows,
+        })
+    }
+
+    fn machine(&self) -> String {
+        if self.info.machine.name.is_empty() {
+            "unknown".into()
+        } else {
+            self.info.machine.name.clone()
+        }
+    }
+
+    fn partition(&self) -> String {
+        self.info
+            .plan
+            .as_ref()
+            .map_or_else(|| "1/1".into(), |p| p.partition.clone())
+    }
+}
+
+/// Runs `host merge`.
+pub fn run(args: &MergeArgs) -> Result<crate::suite::Outcome> {
+    if args.out.exists()
+        && std::fs::read_dir(&args.out)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true)
+    {
+        return Err(crate::suite::options::UsageError(format!(
+            "{} exists and is not empty: merge into a new folder",
+            args.out.display()
+        ))
+        .into());
+    }
+    let inputs = args
+        .dirs
+        .iter()
+        .map(|d| Input::read(d))
+        .collect::<Result<Vec<_>>>()?;
+    let first = &inputs[0];
+    for i in &inputs[1..] {
+        if i.plan.fingerprint != first.plan.fingerprint {
+            bail!(
+                "{}: a different plan from {}'s (fingerprint {} vs {}): plugins, scenes or options differ",
+                i.dir.display(),
+                first.dir.display(),
+                i.plan.fingerprint,
+                first.plan.fingerprint
+            );
+        }
+    }
+    let mut machines: BTreeMap<String, Vec<&Input>> = BTreeMap::new();
+    for i in &inputs {
+        machines.entry(i.machine()).or_default().push(i);
+    }
+    let mut merged: BTreeMap<String, Vec<Row>> = BTreeMap::new();
+    for (name, runs) in &machines {
+        merged.insert(name.clone(), merge_machine(name, runs)?);
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    let several = machines.len() > 1;
+    for (name, runs) in &machines {
+        let dir = if several {
+            args.out.join("machines").join(safe_name(name))
+        } else {
+            args.out.clone()
+        };
+        write_machine(&dir, runs, &merged[name])?;
+    }
+    let total: usize = merged.values().map(Vec::len).sum();
+    if several {
+        write_side_by_side(&args.out, &machines, &merged)?;
+    }
+    crate::outln!(
+        "merged {total} rows from {} runs ({} machine{}: {}) into {}",
+        inputs.len(),
+        machines.len(),
+        if several { "s" } else { "" },
+        machines.keys().cloned().collect::<Vec<_>>().join(", "),
+        args.out.display()
+    );
+    crate::outln!("report: {}", args.out.join("report.html").display());
+    Ok(crate::suite::Outcome::Done)
+}
+
+/// The rows of one machine's shards, each once, in plan order; errors name what is wrong.
+fn merge_machine(machine: &str, runs: &[&Input]) -> Result<Vec<Row>> {
+    let plan = &runs[0].plan;
+    let mut seen: BTreeMap<u64, &Path> = BTreeMap::new();
+    let mut rows = Vec::new();
+    for r in runs {
+        if r.info.state != "complete" {
+            bail!(
+                "{}: shard {} is {} ({} of {} jobs): finish it with `host run --resume {}`",
+                r.dir.display(),
+                r.partition(),
+                r.info.state,
+                r.rows.len(),
+                r.info.plan.as_ref().map_or(0, |p| p.shard_jobs),
+                r.dir.display()
+            );
+        }
+        for row in &r.rows {
+            if let Some(other) = seen.insert(row.label.job.0, &r.dir) {
+                bail!(
+                    "machine {machine}: job {} ({} / {}) is in both {} and {}: the same shard twice, or overlapping shards",
+                    row.label.job,
+                    row.label.plugin,
+                    row.label.scene,
+                    other.display(),
+                    r.dir.display()
+                );
+            }
+            let mut row = row.clone();
+            row.origin = Some(Origin {
+                machine: machine.to_string(),
+                shard: r.partition(),
+                run: r.dir.display().to_string(),
+            });
+            rows.push(row);
+        }
+    }
+    let missing: Vec<&str> = plan
+        .jobs
+        .iter()
+        .filter(|j| !seen.contains_key(&j.job))
+        .map(|j| j.key.as_str())
+        .collect();
+    if !missing.is_empty() {
+        let present: BTreeSet<String> = runs.iter().map(|r| r.partition()).collect();
+        let absent = missing_shards(&present);
+        let example: Vec<&str> = missing.iter().take(3).copied().collect();
+        bail!(
+            "machine {machine}: {} of the plan's {} jobs are in no run given{} (e.g. {})",
+            missing.len(),
+            plan.jobs.len(),
+            if absent.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    ": shard{} {} missing",
+                    plural(absent.len()),
+                    absent.join(", ")
+                )
+            },
+            example.join("; ")
+        );
+    }
+    rows.sort_by_key(|r| r.label.job.0);
+    Ok(rows)
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}
+
+/// The shards `hash:K/N` not among `present` (every N the present ones name).
+fn missing_shards(present: &BTreeSet<String>) -> Vec<String> {
+    let parsed: Vec<_> = present
+        .iter()
+        .filter_map(|p| crate::suite::partition::parse_partition(p).ok())
+        .collect();
+    let Some(p0) = parsed.first() else {
+        return vec![];
+    };
+    (1..=p0.n)
+        .filter(|k| !parsed.iter().any(|p| p.k == *k && p.n == p0.n))
+        .map(|k| crate::suite::partition::Partition { k, ..*p0 }.to_string())
+        .collect()
+}
+
+fn safe_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// One machine's merged run folder: the rows, the files and report a whole run has, and the
+/// shards' images.
+fn write_machine(dir: &Path, runs: &[&Input], rows: &[Row]) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    for r in runs {
+        for sub in ["images", "references"] {
+            copy_tree(&r.dir.join(sub), &dir.join(sub))
+                .with_context(|| format!("cannot copy {}/{sub}", r.dir.display()))?;
+        }
+    }
+    let mut files = crate::report::files::FileReporter::create(dir)?;
+    for row in rows {
+        files.event(&Event::JobFinished { row });
+    }
+    files.event(&Event::RunFinished {
+        rows,
+        interrupted: false,
+    });
+    if let Some(e) = files.error {
+        bail!("cannot write {}: {e}", dir.display());
+    }
+    let mut info = runs[0].info.clone();
+    info.run_id = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    info.state = "complete".into();
+    info.started = runs
+        .iter()
+        .map(|r| r.info.started.clone())
+        .min()
+        .unwrap_or_default();
+    info.finished = runs.iter().filter_map(|r| r.info.finished.clone()).max();
+    if let Some(p) = &mut info.plan {
+        p.partition = "merged".into();
+        p.shard_jobs = rows.len();
+    }
+    for p in info.plugins.iter_mut() {
+        if p.device.is_empty() {
+            if let Some(d) = runs
+                .iter()
+                .flat_map(|r| r.info.plugins.iter())
+                .find(|q| q.name == p.name && !q.device.is_empty())
+            {
+                p.device = d.device.clone();
+            }
+        }
+    }
+    info.merged = runs
+        .iter()
+        .map(|r| MergedRun {
+            dir: r.dir.clone(),
+            machine: r.machine(),
+            partition: r.partition(),
+            rows: r.rows.len(),
+        })
+        .collect();
+    info.write(dir)?;
+    std::fs::write(
+        dir.join("plan.json"),
+        serde_json::to_string_pretty(&runs[0].plan)?,
+    )?;
+    crate::report::html::write_report(dir, &info, rows)
+        .with_context(|| format!("cannot write {}/report.html", dir.display()))?;
+    Ok(())
+}
+
+fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
+    if !from.is_dir() {
+        return Ok(());
+    }
+    std::fs::create_dir_all(to)?;
+    for e in std::fs::read_dir(from)? {
+        let e = e?;
+        let target = to.join(e.file_name());
+        if e.file_type()?.is_dir() {
+            copy_tree(&e.path(), &target)?;
+        } else if !target.exists() {
+            std::fs::copy(e.path(), &target)?;
+        }
+    }
+    Ok(())
+}
+
+/// The median a row is compared by: wet frames for renderers, calls for tessellators.
+fn median_ms(r: &Row) -> Option<(f64, f64, f64)> {
+    let s = r.wet.as_ref().or(r.tessellate.as_ref())?;
+    Some((
+        s.median / 1e6,
+        s.median_ci_low / 1e6,
+        s.median_ci_high / 1e6,
+    ))
+}
+
+/// `side_by_side.csv`, `machines.csv`, the top `run.json`, `measurements.jsonl` and
+/// `report.html` of a merge of several machines, and the table on the terminal.
+fn write_side_by_side(
+    out: &Path,
+    machines: &BTreeMap<String, Vec<&Input>>,
+    merged: &BTreeMap<String, Vec<Row>>,
+) -> Result<()> {
+    let names: Vec<&String> = machines.keys().collect();
+    // What each machine is: CPU, cores, and each plugin's adapter.
+    let mut facts = crate::report::table::table(&["machine", "cpu", "cpus", "memory", "devices"]);
+    let mut mcsv = csv::Writer::from_path(out.join("machines.csv"))?;
+    mcsv.write_record([
+        "machine",
+        "cpu",
+        "logical_cpus",
+        "memory_mib",
+        "plugin",
+        "device",
+    ])?;
+    for (name, runs) in machines {
+        let info = &runs[0].info;
+        let mut devices = Vec::new();
+        for p in &info.plugins {
+            let device = runs
+                .iter()
+                .flat_map(|r| r.info.plugins.iter())
+                .find(|q| q.name == p.name && !q.device.is_empty())
+                .map(|q| {
+                    q.device
+                        .get("adapter")
+                        .or_else(|| q.device.get("device"))
+                        .cloned()
+                        .unwrap_or_else(|| "cpu".into())
+                })
+                .unwrap_or_else(|| p.kind.clone());
+            mcsv.write_record([
+                name.as_str(),
+                info.machine.cpu.as_str(),
+                &info.machine.logical_cpus.to_string(),
+                &(info.machine.memory_bytes >> 20).to_string(),
+                p.name.as_str(),
+                device.as_str(),
+            ])?;
+            devices.push(format!("{}: {device}", p.name));
+        }
+        facts.add_row(vec![
+            name.clone(),
+            info.machine.cpu.clone(),
+            info.machine.logical_cpus.to_string(),
+            format!(
+                "{:.1} GiB",
+                info.machine.memory_bytes as f64 / (1u64 << 30) as f64
+            ),
+            devices.join("; "),
+        ]);
+    }
+    mcsv.flush()?;
+    // One line per job of the plan, one column per machine.
+    let mut by_job: BTreeMap<u64, BTreeMap<&str, &Row>> = BTreeMap::new();
+    for (name, rows) in merged {
+        for r in rows {
+            by_job
+                .entry(r.label.job.0)
+                .or_default()
+                .insert(name.as_str(), r);
+        }
+    }
+    let mut header = vec!["plugin", "suite", "scene", "setting"];
+    header.extend(names.iter().map(|n| n.as_str()));
+    let mut t = crate::report::table::table(&header);
+    let mut csv = csv::Writer::from_path(out.join("side_by_side.csv"))?;
+    csv.write_record([
+        "job",
+        "plugin",
+        "suite",
+        "scene",
+        "setting",
+        "machine",
+        "status",
+        "median_ms",
+        "ci_low_ms",
+        "ci_high_ms",
+    ])?;
+    for per in by_job.values() {
+        let any = per.values().next().expect("a job has a row");
+        let l = &any.label;
+        let mut line = vec![
+            l.plugin.clone(),
+            l.suite.as_str().to_string(),
+            l.scene.clone(),
+            l.setting.clone().unwrap_or_default(),
+        ];
+        for name in &names {
+            let cell = match per.get(name.as_str()) {
+                Some(r) => {
+                    let m = median_ms(r).filter(|_| r.is_ok());
+                    csv.write_record([
+                        l.job.0.to_string(),
+                        l.plugin.clone(),
+                        l.suite.as_str().to_string(),
+                        l.scene.clone(),
+                        l.setting.clone().unwrap_or_default(),
+                        name.to_string(),
+                        r.status.clone(),
+                        m.map(|m| format!("{:.6}", m.0)).unwrap_or_default(),
+                        m.map(|m| format!("{:.6}", m.1)).unwrap_or_default(),
+                        m.map(|m| format!("{:.6}", m.2)).unwrap_or_default(),
+                    ])?;
+                    match m {
+                        Some((med, lo, hi)) => format!("{med:.3} ({lo:.3}..{hi:.3})"),
+                        None => crate::report::table::short(&r.status),
+                    }
+                }
+                None => "-".into(),
+            };
+            line.push(cell);
+        }
+        t.add_row(line);
+    }
+    csv.flush()?;
+    // The top folder: every row with its machine, and the merge's facts.
+    let mut info = machines.values().next().expect("one machine")[0]
+        .info
+        .clone();
+    info.run_id = out
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    info.state = "complete".into();
+    if let Some(p) = &mut info.plan {
+        p.partition = "merged".into();
+        p.shard_jobs = merged.values().map(Vec::len).sum();
+    }
+    info.merged = machines
+        .values()
+        .flatten()
+        .map(|r| MergedRun {
+            dir: r.dir.clone(),
+            machine: r.machine(),
+            partition: r.partition(),
+            rows: r.rows.len(),
+        })
+        .collect();
+    info.write(out)?;
+    let mut jsonl = std::io::BufWriter::new(std::fs::File::create(out.join("measurements.jsonl"))?);
+    for rows in merged.values() {
+        for r in rows {
+            use std::io::Write;
+            serde_json::to_writer(&mut jsonl, r)?;
+            jsonl.write_all(b"\n")?;
+        }
+    }
+    std::io::Write::flush(&mut jsonl)?;
+    crate::outln!("machines side by side (median ms, 95% CI):");
+    crate::outln!("{facts}");
+    crate::outln!("{t}");
+    let mut page = crate::report::html::Page::new(&info, "vgpu-bench: machines side by side");
+    page.heading("Machines")
+        .table(&facts)
+        .heading("Median per job and machine (ms, 95% CI)")
+        .text("Renderers: the wet frame's median; tessellators: the call's. Each machine's own run folder, with its full report, is under machines/.")
+        .table(&t);
+    page.write(out)?;
+    Ok(())
+}

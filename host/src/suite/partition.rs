@@ -1,0 +1,210 @@
+//! `--partition K/N`: one deterministic, disjoint shard of a run's plan, as nextest writes it
+//! (`hash:K/N`, the default, or `count:K/N`), and the plan's fingerprint, so that shards of
+//! different plans are never merged.
+//!
+//! Jobs are sharded in units that must run together: a renderer's render job and its sweep
+//! points on one scene (the sweep's default point reuses the render row), a tessellator's
+//! whole scaling series (a series stops climbing where a call got too slow), and any other
+//! job alone. A shard is thus the same jobs, with the same statuses, as they have in the
+//! unpartitioned run.
+
+use std::hash::Hasher;
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::measure::Suite;
+use crate::run::plan::Job;
+
+/// How jobs are dealt to shards.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Scheme {
+    /// By a stable hash of the unit's key: a shard keeps its jobs when others are added.
+    Hash,
+    /// Round-robin over the units in plan order: shards of equal size.
+    Count,
+}
+
+/// Shard `k` of `n` (1-based).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Partition {
+    /// How jobs are dealt.
+    pub scheme: Scheme,
+    /// This shard, 1..=n.
+    pub k: usize,
+    /// How many shards.
+    pub n: usize,
+}
+
+impl std::fmt::Display for Partition {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let scheme = match self.scheme {
+            Scheme::Hash => "hash",
+            Scheme::Count => "count",
+        };
+        write!(f, "{scheme}:{}/{}", self.k, self.n)
+    }
+}
+
+/// Parses `K/N`, `hash:K/N` or `count:K/N` (clap value parser).
+pub fn parse_partition(s: &str) -> Result<Partition, String> {
+    let (scheme, rest) = match s.split_once(':') {
+        Some(("hash", r)) => (Scheme::Hash, r),
+        Some(("count", r)) => (Scheme::Count, r),
+        Some((other, _)) => {
+            return Err(format!(
+                "unknown partition scheme `{other}` (hash:K/N or count:K/N)"
+            ))
+        }
+        None => (Scheme::Hash, s),
+    };
+    let (k, n) = rest
+        .split_once('/')
+        .ok_or_else(|| format!("`{s}` is not K/N (e.g. 1/3)"))?;
+    let num = |v: &str| {
+        v.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("`{s}` is not K/N (e.g. 1/3)"))
+    };
+    let (k, n) = (num(k)?, num(n)?);
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("`{s}`: K must be 1..=N and N at least 1"));
+    }
+    Ok(Partition { scheme, k, n })
+}
+
+/// A job's stable identity across runs of the same plan: plugin, suite, scene, knobs and
+/// sweep setting.
+pub fn job_key(job: &Job) -> String {
+    let l = &job.label;
+    let knobs: Vec<String> = l.knobs.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    format!(
+        "{}|{}|{}|{}|{}",
+        l.plugin,
+        l.suite.as_str(),
+        l.scene,
+        knobs.join(","),
+        l.setting.as_deref().unwrap_or("")
+    )
+}
+
+/// The unit a job is sharded with (see the module's notes).
+fn unit_key(job: &Job) -> String {
+    let l = &job.label;
+    match l.suite {
+        Suite::Render | Suite::Sweep => format!("{}|render+sweep|{}", l.plugin, l.scene),
+        Suite::Scaling => format!(
+            "{}|scaling|{}",
+            l.plugin,
+            l.primitive.as_deref().unwrap_or(&l.scene)
+        ),
+        _ => job_key(job),
+    }
+}
+
+fn fnv(text: &str) -> u64 {
+    let mut h = fnv::FnvHasher::default();
+    h.write(text.as_bytes());
+    h.finish()
+}
+
+/// The jobs of shard `p`, in plan order, with their plan ids.
+pub fn select(jobs: Vec<Job>, p: Partition) -> Vec<Job> {
+    let mut units: Vec<String> = Vec::new();
+    let mut index = std::collections::HashMap::new();
+    let unit_of: Vec<usize> = jobs
+        .iter()
+        .map(|j| {
+            let key = unit_key(j);
+            *index.entry(key.clone()).or_insert_with(|| {
+                units.push(key);
+                units.len() - 1
+            })
+        })
+        .collect();
+    let mine = |u: usize| match p.scheme {
+        Scheme::Hash => (fnv(&units[u]) % p.n as u64) as usize == p.k - 1,
+        Scheme::Count => u % p.n == p.k - 1,
+    };
+    jobs.into_iter()
+        .zip(unit_of)
+        .filter(|(_, u)| mine(*u))
+        .map(|(j, _)| j)
+        .collect()
+}
+
+/// The plan's fingerprint: its plugins and their versions, its scenes and their contents, the
+/// options that shape its numbers and its job keys, as 16 hex digits.
+pub fn fingerprint(
+    plugins: &[(String, String)],
+    scenes: &[(String, &Path)],
+    options: &serde_json::Value,
+    jobs: &[Job],
+) -> String {
+    let mut h = fnv::FnvHasher::default();
+    let mut put = |s: &str| {
+        h.write(s.as_bytes());
+        h.write_u8(0);
+    };
+    for (name, version) in plugins {
+        put(name);
+        put(version);
+    }
+    for (name, path) in scenes {
+        put(name);
+        // Generated scenes are written by this run: their name, count and seed are their
+        // content, and the generator is the host's version (in the options).
+        if !path.to_string_lossy().contains("/generated/") {
+            match std::fs::read(path) {
+                Ok(bytes) => h_write_hash(&mut put, &bytes),
+                Err(e) => put(&e.to_string()),
+            }
+        }
+    }
+    put(&options.to_string());
+    for j in jobs {
+        put(&job_key(j));
+    }
+    format!("{:016x}", h.finish())
+}
+
+fn h_write_hash(put: &mut impl FnMut(&str), bytes: &[u8]) {
+    let mut h = fnv::FnvHasher::default();
+    h.write(bytes);
+    put(&format!("{:016x}", h.finish()));
+}
+
+/// One job of a plan, as `plan.json` lists it: merge names the jobs a missing shard had.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PlannedJob {
+    /// The job's id in the whole plan.
+    pub job: u64,
+    /// [`job_key`].
+    pub key: String,
+}
+
+/// The whole plan of a run, written to `plan.json` beside `run.json`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PlanFile {
+    /// [`fingerprint`].
+    pub fingerprint: String,
+    /// Every job of the plan, every shard's.
+    pub jobs: Vec<PlannedJob>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn partitions_parse_as_nextest_writes_them() {
+        let p = parse_partition("2/3").unwrap();
+        assert_eq!((p.scheme, p.k, p.n), (Scheme::Hash, 2, 3));
+        assert_eq!(parse_partition("count:1/2").unwrap().scheme, Scheme::Count);
+        assert_eq!(parse_partition("hash:3/3").unwrap().to_string(), "hash:3/3");
+        for bad in ["0/3", "4/3", "1/0", "x/3", "3", "slice:1/2", ""] {
+            assert!(parse_partition(bad).is_err(), "{bad}");
+        }
+    }
+}
