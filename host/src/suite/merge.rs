@@ -61,6 +61,16 @@ impl Input {
         }
     }
 
+    /// What `run.json` of the merge says about this input.
+    fn merged(&self) -> MergedRun {
+        MergedRun {
+            dir: self.dir.clone(),
+            machine: self.machine(),
+            partition: self.partition(),
+            rows: self.rows.len(),
+        }
+    }
+
     fn partition(&self) -> String {
         self.info
             .plan
@@ -284,15 +294,7 @@ fn write_machine(dir: &Path, runs: &[&Input], rows: &[Row]) -> Result<()> {
             }
         }
     }
-    info.merged = runs
-        .iter()
-        .map(|r| MergedRun {
-            dir: r.dir.clone(),
-            machine: r.machine(),
-            partition: r.partition(),
-            rows: r.rows.len(),
-        })
-        .collect();
+    info.merged = runs.iter().map(|r| r.merged()).collect();
     info.write(dir)?;
     std::fs::write(
         dir.join("plan.json"),
@@ -463,16 +465,7 @@ fn write_side_by_side(
         p.partition = "merged".into();
         p.shard_jobs = merged.values().map(Vec::len).sum();
     }
-    info.merged = machines
-        .values()
-        .flatten()
-        .map(|r| MergedRun {
-            dir: r.dir.clone(),
-            machine: r.machine(),
-            partition: r.partition(),
-            rows: r.rows.len(),
-        })
-        .collect();
+    info.merged = machines.values().flatten().map(|r| r.merged()).collect();
     info.write(out)?;
     let mut jsonl = std::io::BufWriter::new(std::fs::File::create(out.join("measurements.jsonl"))?);
     for rows in merged.values() {

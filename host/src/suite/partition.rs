@@ -169,6 +169,56 @@ pub fn fingerprint(
     format!("{:016x}", h.finish())
 }
 
+/// The plan's fingerprint ([`crate::suite::partition::fingerprint`]) from the options that
+/// shape it: not the run's name or folder, nor where the plugins and scenes lie.
+pub fn plan_fingerprint(
+    args: &crate::suite::standard::RunArgs,
+    plugins: &[crate::load::LoadedPlugin],
+    scenes: &[crate::run::plan::SceneEntry],
+    jobs: &[crate::run::plan::Job],
+) -> anyhow::Result<String> {
+    let mut options = serde_json::to_value(args)?;
+    if let Some(o) = options.as_object_mut() {
+        for k in [
+            "plugins",
+            "name",
+            "out",
+            "partition",
+            "machine",
+            "memory_limit",
+            "monitors",
+            "monitor_table",
+            "no_images",
+        ] {
+            o.remove(k);
+        }
+        if let Some(s) = o.get_mut("scenes").and_then(|s| s.as_object_mut()) {
+            for k in ["assets", "font_dirs", "resource_roots"] {
+                s.remove(k);
+            }
+        }
+    }
+    let names: Vec<(String, String)> = plugins
+        .iter()
+        .flat_map(|p| {
+            let r = p
+                .renderer
+                .as_ref()
+                .map(|i| (i.name.to_string(), i.version.to_string()));
+            let t = p
+                .tessellator
+                .as_ref()
+                .map(|i| (i.name.to_string(), i.version.to_string()));
+            r.into_iter().chain(t)
+        })
+        .collect();
+    let files: Vec<(String, &Path)> = scenes
+        .iter()
+        .map(|s| (s.name.clone(), s.path.as_path()))
+        .collect();
+    Ok(fingerprint(&names, &files, &options, jobs))
+}
+
 fn h_write_hash(put: &mut impl FnMut(&str), bytes: &[u8]) {
     let mut h = fnv::FnvHasher::default();
     h.write(bytes);

@@ -438,7 +438,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     let plugin_list = plugins.clone();
     let renderers = plugin_list;
     let plan_file = crate::suite::partition::PlanFile {
-        fingerprint: plan_fingerprint(args, &renderers, &scenes, &jobs)?,
+        fingerprint: crate::suite::partition::plan_fingerprint(args, &renderers, &scenes, &jobs)?,
         jobs: jobs
             .iter()
             .map(|j| crate::suite::partition::PlannedJob {
@@ -683,56 +683,4 @@ pub fn sweep_values(kind: &vgpu_plugin_api::KnobKind, name: &str) -> Vec<String>
             }
         }
     }
-}
-
-/// The plan's fingerprint ([`crate::suite::partition::fingerprint`]) from the options that
-/// shape it: not the run's name or folder, nor where the plugins and scenes lie.
-fn plan_fingerprint(
-    args: &RunArgs,
-    plugins: &[LoadedPlugin],
-    scenes: &[plan::SceneEntry],
-    jobs: &[crate::run::plan::Job],
-) -> Result<String> {
-    let mut options = serde_json::to_value(args)?;
-    if let Some(o) = options.as_object_mut() {
-        for k in [
-            "plugins",
-            "name",
-            "out",
-            "partition",
-            "machine",
-            "memory_limit",
-            "monitors",
-            "monitor_table",
-            "no_images",
-        ] {
-            o.remove(k);
-        }
-        if let Some(s) = o.get_mut("scenes").and_then(|s| s.as_object_mut()) {
-            for k in ["assets", "font_dirs", "resource_roots"] {
-                s.remove(k);
-            }
-        }
-    }
-    let names: Vec<(String, String)> = plugins
-        .iter()
-        .flat_map(|p| {
-            let r = p
-                .renderer
-                .as_ref()
-                .map(|i| (i.name.to_string(), i.version.to_string()));
-            let t = p
-                .tessellator
-                .as_ref()
-                .map(|i| (i.name.to_string(), i.version.to_string()));
-            r.into_iter().chain(t)
-        })
-        .collect();
-    let files: Vec<(String, &Path)> = scenes
-        .iter()
-        .map(|s| (s.name.clone(), s.path.as_path()))
-        .collect();
-    Ok(crate::suite::partition::fingerprint(
-        &names, &files, &options, jobs,
-    ))
 }
