@@ -362,3 +362,90 @@ fn a_slurm_job_array_runs_the_shards_and_its_merge_job_equals_the_unpartitioned_
         started.elapsed().as_secs_f64()
     );
 }
+
+#[test]
+fn conformance_shards_gate_on_their_own_tests_and_merge_into_the_whole_verdicts() {
+    let corpus = root().join("../shared/corpus/resvg");
+    let out = tempfile::tempdir().unwrap();
+    let o = out.path().to_str().unwrap();
+    let baseline = out.path().join("baseline.csv");
+    let base = [
+        "conformance",
+        "--plugin",
+        "resvg",
+        "--corpus",
+        corpus.to_str().unwrap(),
+        "--filter",
+        "shapes/rect/",
+        "--no-direct",
+        "--out",
+        o,
+    ];
+    host(
+        &[
+            &base[..],
+            &[
+                "--name",
+                "whole",
+                "--save-baseline",
+                baseline.to_str().unwrap(),
+            ],
+        ]
+        .concat(),
+        None,
+    )
+    .ok();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let name = format!("c{k}");
+        let text = host(
+            &[
+                &base[..],
+                &[
+                    "--partition",
+                    &shard,
+                    "--name",
+                    &name,
+                    "--baseline",
+                    baseline.to_str().unwrap(),
+                ],
+            ]
+            .concat(),
+            None,
+        )
+        .ok();
+        // Each shard is judged on its own tests: the others are not missing.
+        assert!(
+            text.contains("0 regressions") && text.contains("0 of its tests not run"),
+            "{text}"
+        );
+    }
+    let merged = out.path().join("merged");
+    let shards: Vec<String> = (1..=3).map(|k| format!("{o}/c{k}")).collect();
+    let mut args = vec!["merge", merged.to_str().unwrap()];
+    args.extend(shards.iter().map(String::as_str));
+    host(&args, None).ok();
+    let lines = |p: &Path| {
+        let mut v: Vec<String> = std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .map(str::to_string)
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(
+        lines(&merged.join("conformance.csv")),
+        lines(&out.path().join("whole/conformance.csv"))
+    );
+    assert!(merged.join("report.html").is_file() && merged.join("plots/conformance.svg").is_file());
+    let run = host(
+        &["merge", &format!("{o}/bad"), &shards[0], &shards[1]],
+        None,
+    );
+    assert!(
+        run.stderr().contains("shard hash:3/3 missing"),
+        "{}",
+        run.stderr()
+    );
+}

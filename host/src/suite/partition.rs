@@ -123,14 +123,23 @@ pub fn select(jobs: Vec<Job>, p: Partition) -> Vec<Job> {
             })
         })
         .collect();
-    let mine = |u: usize| match p.scheme {
-        Scheme::Hash => (fnv(&units[u]) % p.n as u64) as usize == p.k - 1,
-        Scheme::Count => u % p.n == p.k - 1,
-    };
+    let mine = in_shard(&units, p);
     jobs.into_iter()
         .zip(unit_of)
-        .filter(|(_, u)| mine(*u))
+        .filter(|(_, u)| mine[*u])
         .map(|(j, _)| j)
+        .collect()
+}
+
+/// Whether each of `units` (in plan order, each once) is in shard `p`.
+pub fn in_shard(units: &[String], p: Partition) -> Vec<bool> {
+    units
+        .iter()
+        .enumerate()
+        .map(|(i, u)| match p.scheme {
+            Scheme::Hash => (fnv(u) % p.n as u64) as usize == p.k - 1,
+            Scheme::Count => i % p.n == p.k - 1,
+        })
         .collect()
 }
 
@@ -169,15 +178,14 @@ pub fn fingerprint(
     format!("{:016x}", h.finish())
 }
 
-/// The plan's fingerprint ([`crate::suite::partition::fingerprint`]) from the options that
-/// shape it: not the run's name or folder, nor where the plugins and scenes lie.
+/// The plan's fingerprint ([`fingerprint`]) from a run's options (`host run`'s, as JSON) and
+/// what shapes it: not the run's name or folder, nor where the plugins and scenes lie.
 pub fn plan_fingerprint(
-    args: &crate::suite::standard::RunArgs,
+    mut options: serde_json::Value,
     plugins: &[crate::load::LoadedPlugin],
     scenes: &[crate::run::plan::SceneEntry],
     jobs: &[crate::run::plan::Job],
 ) -> anyhow::Result<String> {
-    let mut options = serde_json::to_value(args)?;
     if let Some(o) = options.as_object_mut() {
         for k in [
             "plugins",

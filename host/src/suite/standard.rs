@@ -438,7 +438,12 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     let plugin_list = plugins.clone();
     let renderers = plugin_list;
     let plan_file = crate::suite::partition::PlanFile {
-        fingerprint: crate::suite::partition::plan_fingerprint(args, &renderers, &scenes, &jobs)?,
+        fingerprint: crate::suite::partition::plan_fingerprint(
+            serde_json::to_value(args)?,
+            &renderers,
+            &scenes,
+            &jobs,
+        )?,
         jobs: jobs
             .iter()
             .map(|j| crate::suite::partition::PlannedJob {

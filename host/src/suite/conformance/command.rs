@@ -44,6 +44,10 @@ pub struct ConformanceArgs {
     /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
     #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
     pub name: Option<String>,
+    /// Judge one shard of the tests (`K/N`, `hash:K/N` or `count:K/N`, by test path): each
+    /// shard gates on its own tests; `host merge` puts the shards' verdicts together.
+    #[arg(long, value_name = "K/N", value_parser = crate::suite::partition::parse_partition)]
+    pub partition: Option<crate::suite::partition::Partition>,
     /// Skip the in-process resvg baseline (run when the resvg plugin is judged).
     #[arg(long)]
     pub no_direct: bool,
@@ -256,7 +260,22 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     let reg = plugin_args.registry(&args.plugins);
     let renderers = reg.select(&args.plugins, crate::load::Role::Renderer)?;
     let baseline = args.baseline.as_deref().map(gate::load).transpose()?;
-    let cases = conf::collect(&args.corpus, &args.filter);
+    let mut cases = conf::collect(&args.corpus, &args.filter);
+    let all_tests = cases.len();
+    let plugin_names: Vec<(String, String)> = renderers
+        .iter()
+        .filter_map(|p| p.renderer.as_ref())
+        .map(|r| (r.name.to_string(), r.version.to_string()))
+        .collect();
+    let plan_file = conformance_plan(&cases, &plugin_names, &args.knobs, &args.filter);
+    if let Some(p) = args.partition {
+        let names: Vec<String> = cases.iter().map(|c| c.name.clone()).collect();
+        let keep = crate::suite::partition::in_shard(&names, p);
+        let mut it = keep.into_iter();
+        cases.retain(|_| it.next().unwrap_or(false));
+        crate::noteln!("host: partition {p}: {} of {all_tests} tests", cases.len());
+    }
+    let shard: std::collections::HashSet<String> = cases.iter().map(|c| c.name.clone()).collect();
     if cases.is_empty() {
         bail!(
             "no tests with reference images in {}{}",
@@ -282,14 +301,26 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     )?;
     let (run_id, run_dir) = create_run_dir(&args.out, args.name.as_deref())?;
     let filters: Vec<&str> = args.filter.iter().map(|f| f.text.as_str()).collect();
-    let info = tool_run_info(
+    let mut info = tool_run_info(
         run_id,
         serde_json::json!({ "corpus": args.corpus, "filter": filters, "plugins": args.plugins,
             "baseline": args.baseline }),
         &renderers,
         &args.knobs,
     );
+    info.plan = Some(crate::report::PlanRecord {
+        fingerprint: plan_file.fingerprint.clone(),
+        jobs: all_tests * renderers.len(),
+        partition: args
+            .partition
+            .map_or_else(|| "1/1".to_string(), |p| p.to_string()),
+        shard_jobs: cases.len() * renderers.len(),
+    });
     info.write(&run_dir)?;
+    std::fs::write(
+        run_dir.join("plan.json"),
+        serde_json::to_string_pretty(&plan_file)?,
+    )?;
     let mut properties: Vec<Property> = conf::resvg_families()
         .into_iter()
         .map(|(g, f)| Property::new(format!("font_family.{g}"), f))
@@ -353,39 +384,9 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     let mut categories: Vec<String> = cases.iter().map(|c| c.category.clone()).collect();
     categories.sort();
     categories.dedup();
-    let mut t = crate::report::terminal::table(&["renderer", "category", "tests"]);
-    let mut header = vec![
-        "renderer".to_string(),
-        "category".to_string(),
-        "tests".to_string(),
-    ];
-    header.extend(Verdict::ALL.iter().map(|v| v.name().to_string()));
-    t.set_header(header);
-    for name in &names {
-        for cat in categories
-            .iter()
-            .chain(std::iter::once(&"total".to_string()))
-        {
-            let counts = tally
-                .get(&(name.clone(), cat.clone()))
-                .cloned()
-                .unwrap_or_default();
-            let total: usize = counts.values().sum();
-            let mut row = vec![name.clone(), cat.clone(), total.to_string()];
-            row.extend(
-                Verdict::ALL
-                    .iter()
-                    .map(|v| counts.get(v).copied().unwrap_or(0).to_string()),
-            );
-            t.add_row(row);
-        }
-    }
+    let t = verdict_table(&names, &categories, &tally);
     crate::outln!("{t}");
-    let rule = format!(
-        "strict: no pixel differs by more than 1 on any channel (resvg's rule); tolerant: mean error <= {}% and <= {}% of pixels differ",
-        conf::TOLERANT_MAE * 100.0,
-        conf::TOLERANT_PIXELS * 100.0
-    );
+    let rule = verdict_rule();
     crate::outln!("{rule}");
 
     let failures = worst_first(&outcomes);
@@ -417,32 +418,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
         .iter()
         .map(|c| (c.clone(), cases.iter().filter(|x| &x.category == c).count()))
         .collect();
-    let bars: Vec<(String, Vec<(usize, usize)>)> = names
-        .iter()
-        .map(|n| {
-            let counts = categories
-                .iter()
-                .map(|c| {
-                    let m = tally
-                        .get(&(n.clone(), c.clone()))
-                        .cloned()
-                        .unwrap_or_default();
-                    (
-                        m.get(&Verdict::Strict).copied().unwrap_or(0),
-                        m.get(&Verdict::Tolerant).copied().unwrap_or(0),
-                    )
-                })
-                .collect();
-            (n.clone(), counts)
-        })
-        .collect();
-    std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::report::plot::conformance_chart(
-        &run_dir.join("plots/conformance.svg"),
-        &cat_sizes,
-        &bars,
-    )
-    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    write_chart(&run_dir, &names, &cat_sizes, &tally)?;
 
     let mut outcome = Outcome::Done;
     let mut direct_lines = Vec::new();
@@ -474,7 +450,9 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     }
     let mut gate_text = Vec::new();
     if let (Some(b), Some(path)) = (&baseline, &args.baseline) {
-        let g = gate::judge(&outcomes, b, |t| gate::selected(&args.filter, t));
+        let g = gate::judge(&outcomes, b, |t| {
+            gate::selected(&args.filter, t) && (args.partition.is_none() || shard.contains(t))
+        });
         gate_text = gate_lines(&g, path);
         for l in &gate_text {
             crate::outln!("{l}");
@@ -494,16 +472,115 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
     }
 
     let info = finish_run_info(info, &run_dir)?;
+    let mut lines = direct_lines;
+    lines.extend(gate_text);
+    let report = write_page(&run_dir, &info, &t, &rule, &lines, &failures)?;
+    crate::outln!(
+        "results: {} ({} failure diffs in images/; report: {})",
+        run_dir.display(),
+        diffs,
+        report.display()
+    );
+    Ok(outcome)
+}
+
+/// The verdict counts per renderer and category (and `total`), as the terminal prints them.
+pub(crate) fn verdict_table(
+    names: &[String],
+    categories: &[String],
+    tally: &super::Tally,
+) -> comfy_table::Table {
+    let mut t = crate::report::terminal::table(&["renderer", "category", "tests"]);
+    let mut header = vec![
+        "renderer".to_string(),
+        "category".to_string(),
+        "tests".to_string(),
+    ];
+    header.extend(Verdict::ALL.iter().map(|v| v.name().to_string()));
+    t.set_header(header);
+    for name in names {
+        for cat in categories
+            .iter()
+            .chain(std::iter::once(&"total".to_string()))
+        {
+            let counts = tally
+                .get(&(name.clone(), cat.clone()))
+                .cloned()
+                .unwrap_or_default();
+            let total: usize = counts.values().sum();
+            let mut row = vec![name.clone(), cat.clone(), total.to_string()];
+            row.extend(
+                Verdict::ALL
+                    .iter()
+                    .map(|v| counts.get(v).copied().unwrap_or(0).to_string()),
+            );
+            t.add_row(row);
+        }
+    }
+    t
+}
+
+/// How the verdicts are decided, in one line.
+pub(crate) fn verdict_rule() -> String {
+    format!(
+        "strict: no pixel differs by more than 1 on any channel (resvg's rule); tolerant: mean error <= {}% and <= {}% of pixels differ",
+        super::TOLERANT_MAE * 100.0,
+        super::TOLERANT_PIXELS * 100.0
+    )
+}
+
+/// `plots/conformance.svg`: passes per category per renderer.
+pub(crate) fn write_chart(
+    run_dir: &std::path::Path,
+    names: &[String],
+    cat_sizes: &[(String, usize)],
+    tally: &super::Tally,
+) -> Result<()> {
+    let bars: Vec<(String, Vec<(usize, usize)>)> = names
+        .iter()
+        .map(|n| {
+            let counts = cat_sizes
+                .iter()
+                .map(|(c, _)| {
+                    let m = tally
+                        .get(&(n.clone(), c.clone()))
+                        .cloned()
+                        .unwrap_or_default();
+                    (
+                        m.get(&Verdict::Strict).copied().unwrap_or(0),
+                        m.get(&Verdict::Tolerant).copied().unwrap_or(0),
+                    )
+                })
+                .collect();
+            (n.clone(), counts)
+        })
+        .collect();
+    std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::report::plot::conformance_chart(&run_dir.join("plots/conformance.svg"), cat_sizes, &bars)
+        .map_err(|e| anyhow::anyhow!("plot: {e}"))
+}
+
+/// `report.html` of a conformance run: the verdicts, `lines` (direct check, gate), the
+/// chart, the failing tests and their diffs.
+pub(crate) fn write_page(
+    run_dir: &std::path::Path,
+    info: &crate::report::RunInfo,
+    t: &comfy_table::Table,
+    rule: &str,
+    lines: &[String],
+    failures: &[&TestOutcome],
+) -> Result<std::path::PathBuf> {
+    let run_dir = run_dir.to_path_buf();
     let mut page =
-        crate::report::html::Page::new(&info, &format!("vgpu-bench conformance {}", info.run_id));
-    page.heading("Verdicts").table(&t).text(&rule);
-    page.lines(&direct_lines).lines(&gate_text);
+        crate::report::html::Page::new(info, &format!("vgpu-bench conformance {}", info.run_id));
+    page.heading("Verdicts").table(t).text(rule);
+    page.lines(lines);
     page.plots(&run_dir);
     if !failures.is_empty() {
         page.heading(&format!("Tests that did not pass ({})", failures.len()))
             .folded_table(
                 &format!("{} tests, worst first", failures.len()),
-                &failures_table(&failures),
+                &failures_table(failures),
             );
         let shown: Vec<&&TestOutcome> = failures
             .iter()
@@ -536,12 +613,59 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
             }
         }
     }
-    let report = page.write(&run_dir)?;
-    crate::outln!(
-        "results: {} ({} failure diffs in images/; report: {})",
-        run_dir.display(),
-        diffs,
-        report.display()
-    );
-    Ok(outcome)
+    Ok(page.write(&run_dir)?)
+}
+
+/// The tests of a conformance run by category, worst first where they failed: for merges.
+pub(crate) fn summarize(
+    run_dir: &std::path::Path,
+    info: &crate::report::RunInfo,
+    outcomes: &[TestOutcome],
+    lines: &[String],
+) -> Result<std::path::PathBuf> {
+    let mut names: Vec<String> = outcomes.iter().map(|o| o.plugin.clone()).collect();
+    names.dedup();
+    let mut sizes: std::collections::BTreeMap<String, std::collections::BTreeSet<&str>> =
+        Default::default();
+    for o in outcomes {
+        sizes.entry(o.category.clone()).or_default().insert(&o.test);
+    }
+    let cat_sizes: Vec<(String, usize)> = sizes.iter().map(|(c, t)| (c.clone(), t.len())).collect();
+    let categories: Vec<String> = sizes.keys().cloned().collect();
+    let tally = super::tally(outcomes);
+    let t = verdict_table(&names, &categories, &tally);
+    let rule = verdict_rule();
+    crate::outln!("{t}");
+    crate::outln!("{rule}");
+    write_chart(run_dir, &names, &cat_sizes, &tally)?;
+    write_page(run_dir, info, &t, &rule, lines, &worst_first(outcomes))
+}
+
+/// The plan of a conformance run: every (plugin, test) of the selection, and its fingerprint
+/// (plugins, tests and their contents, knobs, filters).
+fn conformance_plan(
+    cases: &[super::TestCase],
+    plugins: &[(String, String)],
+    knobs: &[(String, String)],
+    filters: &[super::gate::Filter],
+) -> crate::suite::partition::PlanFile {
+    let tests: Vec<(String, &std::path::Path)> = cases
+        .iter()
+        .map(|c| (c.name.clone(), c.svg.as_path()))
+        .collect();
+    let filters: Vec<&str> = filters.iter().map(|f| f.text.as_str()).collect();
+    let options = serde_json::json!({ "suite": "conformance", "knobs": knobs, "filter": filters });
+    let mut jobs = Vec::new();
+    for (p, _) in plugins {
+        for c in cases {
+            jobs.push(crate::suite::partition::PlannedJob {
+                job: jobs.len() as u64,
+                key: format!("{p}|conformance|{}", c.name),
+            });
+        }
+    }
+    crate::suite::partition::PlanFile {
+        fingerprint: crate::suite::partition::fingerprint(plugins, &tests, &options, &[]),
+        jobs,
+    }
 }

@@ -13,7 +13,7 @@ use crate::measure::Row;
 use crate::run::plan::SceneEntry;
 use crate::scene::SceneOptions;
 
-mod command;
+pub(crate) mod command;
 pub mod gate;
 
 pub use command::{run, ConformanceArgs};
@@ -85,7 +85,7 @@ pub fn scene_options(corpus: &Path) -> SceneOptions {
 }
 
 /// A test's verdict.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Verdict {
     /// No pixel differs by more than 1.
@@ -176,7 +176,7 @@ pub fn judge(d: &ImageDiff) -> Verdict {
 }
 
 /// One line of `conformance.csv`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Outcome {
     /// Renderer.
     pub plugin: String,
