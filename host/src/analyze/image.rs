@@ -118,7 +118,13 @@ pub fn compare(reference: &Rgba, out: &Rgba, threshold: u8) -> Result<ImageDiff,
             differing += 1;
         }
     }
-    let large = visibly_off(reference, out);
+    // Two half-resolution averages (floored) differ by no more than the largest difference
+    // at full resolution: up to LARGE_DIFF nothing can be visibly off, and most frames are.
+    let large = if max < LARGE_DIFF {
+        0
+    } else {
+        visibly_off(reference, out)
+    };
     let n = (pixels * 4).max(1) as f64;
     let mse = sq as f64 / n;
     Ok(ImageDiff {
@@ -273,6 +279,40 @@ mod tests {
                 .cycle()
                 .take((w * h * 4) as usize)
                 .collect(),
+        }
+    }
+
+    #[test]
+    fn nothing_is_visibly_off_where_no_channel_differs_by_more_than_large_diff() {
+        // The shortcut in compare: half-resolution averages never differ by more than the
+        // largest full-resolution difference, so skipping the pass changes no count.
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 33) as u8
+        };
+        for (w, h) in [(7, 5), (16, 16), (33, 2)] {
+            let a = img(w, h, [0, 0, 0, 0]);
+            let a = Rgba {
+                data: a.data.iter().map(|_| next()).collect(),
+                ..a
+            };
+            let b_data: Vec<u8> = a
+                .data
+                .iter()
+                .map(|&v| {
+                    v.saturating_add(next() % LARGE_DIFF)
+                        .saturating_sub(next() % 2)
+                })
+                .collect();
+            let b = Rgba {
+                data: b_data,
+                width: w,
+                height: h,
+            };
+            assert_eq!(visibly_off(&a, &b), 0);
         }
     }
 

@@ -411,8 +411,14 @@ fn write_side_by_side(
                 .insert(name.as_str(), r);
         }
     }
-    let mut header = vec!["plugin", "suite", "scene", "setting"];
-    header.extend(names.iter().map(|n| n.as_str()));
+    let mut header: Vec<String> = ["plugin", "suite", "scene", "setting"]
+        .map(String::from)
+        .to_vec();
+    header.extend(names.iter().map(|n| n.to_string()));
+    // Each other machine against the first: the ratio of medians, `~` where the two
+    // intervals overlap (not a difference this run can show).
+    header.extend(names.iter().skip(1).map(|n| format!("{n} / {}", names[0])));
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
     let mut t = crate::report::table::table(&header);
     let mut csv = csv::Writer::from_path(out.join("side_by_side.csv"))?;
     csv.write_record([
@@ -461,6 +467,16 @@ fn write_side_by_side(
             };
             line.push(cell);
         }
+        let ok = |n: &str| per.get(n).filter(|r| r.is_ok()).and_then(|r| median_ms(r));
+        for name in names.iter().skip(1) {
+            line.push(match (ok(names[0].as_str()), ok(name.as_str())) {
+                (Some(a), Some(b)) if a.0 > 0.0 => {
+                    let overlap = b.1 <= a.2 && a.1 <= b.2;
+                    format!("{}{:.2}x", if overlap { "~" } else { "" }, b.0 / a.0)
+                }
+                _ => "-".into(),
+            });
+        }
         t.add_row(line);
     }
     csv.flush()?;
@@ -495,7 +511,7 @@ fn write_side_by_side(
     page.heading("Machines")
         .table(&facts)
         .heading("Median per job and machine (ms, 95% CI)")
-        .text("Renderers: the wet frame's median; tessellators: the call's. Each machine's own run folder, with its full report, is under machines/.")
+        .text("Renderers: the wet frame's median; tessellators: the call's. The last columns divide each machine's median by the first's (`~`: the two 95% intervals overlap). Each machine's own run folder, with its full report, is under machines/.")
         .table(&t);
     page.write(out)?;
     Ok(())
