@@ -460,7 +460,9 @@ fn write_side_by_side(
                     ])?;
                     match m {
                         Some((med, lo, hi)) => format!("{med:.3} ({lo:.3}..{hi:.3})"),
-                        None => crate::report::table::short(&r.status),
+                        // The kind only (`skipped`, `unsupported`): the table stays narrow,
+                        // the CSV and each machine's folder have the whole status.
+                        None => r.status.split(':').next().unwrap_or("").to_string(),
                     }
                 }
                 None => "-".into(),
