@@ -199,28 +199,35 @@ fn merge_machine(machine: &str, runs: &[&Input]) -> Result<Vec<Row>> {
         .filter(|j| !seen.contains_key(&j.job))
         .map(|j| j.key.as_str())
         .collect();
-    if !missing.is_empty() {
-        let present: BTreeSet<String> = runs.iter().map(|r| r.partition()).collect();
-        let absent = missing_shards(&present);
-        let example: Vec<&str> = missing.iter().take(3).copied().collect();
-        bail!(
-            "machine {machine}: {} of the plan's {} jobs are in no run given{} (e.g. {})",
-            missing.len(),
-            plan.jobs.len(),
-            if absent.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    ": shard{} {} missing",
-                    plural(absent.len()),
-                    absent.join(", ")
-                )
-            },
-            example.join("; ")
-        );
-    }
+    check_covered(machine, runs, &missing, "jobs")?;
     rows.sort_by_key(|r| r.label.job.0);
     Ok(rows)
+}
+
+/// Refuses a merge whose runs leave some of the plan's jobs (`what`: jobs, tests) out,
+/// naming the missing shards and a few of the jobs.
+fn check_covered(machine: &str, runs: &[&Input], missing: &[&str], what: &str) -> Result<()> {
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let present: BTreeSet<String> = runs.iter().map(|r| r.partition()).collect();
+    let absent = missing_shards(&present);
+    let example: Vec<&str> = missing.iter().take(3).copied().collect();
+    bail!(
+        "machine {machine}: {} of the plan's {} {what} are in no run given{} (e.g. {})",
+        missing.len(),
+        runs[0].plan.jobs.len(),
+        if absent.is_empty() {
+            String::new()
+        } else {
+            format!(
+                ": shard{} {} missing",
+                plural(absent.len()),
+                absent.join(", ")
+            )
+        },
+        example.join("; ")
+    )
 }
 
 fn plural(n: usize) -> &'static str {
@@ -564,30 +571,7 @@ fn conformance_outcomes(
         .filter(|j| !seen.contains_key(&j.key))
         .map(|j| j.key.as_str())
         .collect();
-    if !missing.is_empty() {
-        let present: BTreeSet<String> = runs.iter().map(|r| r.partition()).collect();
-        let absent = missing_shards(&present);
-        bail!(
-            "machine {machine}: {} of the plan's {} tests are in no run given{} (e.g. {})",
-            missing.len(),
-            plan.jobs.len(),
-            if absent.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    ": shard{} {} missing",
-                    plural(absent.len()),
-                    absent.join(", ")
-                )
-            },
-            missing
-                .iter()
-                .take(3)
-                .copied()
-                .collect::<Vec<_>>()
-                .join("; ")
-        );
-    }
+    check_covered(machine, runs, &missing, "tests")?;
     let order: BTreeMap<&str, usize> = plan
         .jobs
         .iter()
