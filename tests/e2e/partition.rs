@@ -39,19 +39,16 @@ fn thesis() -> String {
     root().join("../shared/corpus/thesis").display().to_string()
 }
 
-/// The plan of these tests: the thesis corpus and assets/, resvg and lyon, every suite,
-/// small and quick.
-fn plan_args(out: &Path) -> Vec<String> {
+/// The quick `host run` options of these tests: resvg and lyon on the thesis corpus, every
+/// suite, small.
+fn quick_options() -> Vec<String> {
     [
-        "run",
         "--plugin",
         "resvg",
         "--plugin",
         "lyon",
         "--assets",
         &thesis(),
-        "--assets",
-        root().join("assets").to_str().unwrap(),
         "--frames",
         "3",
         "--dry",
@@ -61,12 +58,26 @@ fn plan_args(out: &Path) -> Vec<String> {
         "--scaling-max",
         "50",
         "--no-host-cost",
-        "--out",
-        out.to_str().unwrap(),
     ]
     .iter()
     .map(|s| s.to_string())
     .collect()
+}
+
+/// The plan of these tests: [`quick_options`] on the thesis corpus and assets/.
+fn plan_args(out: &Path) -> Vec<String> {
+    let mut args = vec!["run".to_string()];
+    args.extend(quick_options());
+    args.extend(
+        [
+            "--assets",
+            root().join("assets").to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]
+        .map(String::from),
+    );
+    args
 }
 
 fn run_plan(out: &Path, extra: &[&str]) -> crate::support::Run {
@@ -302,28 +313,12 @@ fn a_slurm_job_array_runs_the_shards_and_its_merge_job_equals_the_unpartitioned_
     let started = std::time::Instant::now();
     let out = tempfile::tempdir().unwrap();
     let o = out.path().join("slurm");
-    let options = [
-        "--plugin",
-        "resvg",
-        "--plugin",
-        "lyon",
-        "--assets",
-        &thesis(),
-        "--frames",
-        "3",
-        "--dry",
-        "1",
-        "--size",
-        "128",
-        "--scaling-max",
-        "50",
-        "--no-host-cost",
-    ];
+    let options = quick_options();
     let submit = std::process::Command::new("bash")
         .arg(root().join("host/contrib/slurm/submit.sh"))
         .arg(&o)
         .arg("3")
-        .args(options)
+        .args(&options)
         .current_dir(root())
         .env("SLURM_CONF", &conf)
         .env("VGPU_HOST", crate::support::host_bin())
@@ -347,7 +342,7 @@ fn a_slurm_job_array_runs_the_shards_and_its_merge_job_equals_the_unpartitioned_
     }
     // The unpartitioned run, here.
     let mut whole = vec!["run"];
-    whole.extend(options);
+    whole.extend(options.iter().map(String::as_str));
     let whole_out = out.path().join("whole");
     whole.extend(["--out", whole_out.to_str().unwrap(), "--name", "w"]);
     host(&whole, None).ok();

@@ -158,7 +158,6 @@ pub fn run(args: &MergeArgs) -> Result<crate::suite::Outcome> {
 
 /// The rows of one machine's shards, each once, in plan order; errors name what is wrong.
 fn merge_machine(machine: &str, runs: &[&Input]) -> Result<Vec<Row>> {
-    let plan = &runs[0].plan;
     let mut seen: BTreeMap<u64, &Path> = BTreeMap::new();
     let mut rows = Vec::new();
     for r in runs {
@@ -193,20 +192,26 @@ fn merge_machine(machine: &str, runs: &[&Input]) -> Result<Vec<Row>> {
             rows.push(row);
         }
     }
-    let missing: Vec<&str> = plan
-        .jobs
-        .iter()
-        .filter(|j| !seen.contains_key(&j.job))
-        .map(|j| j.key.as_str())
-        .collect();
-    check_covered(machine, runs, &missing, "jobs")?;
+    check_covered(machine, runs, "jobs", |j| seen.contains_key(&j.job))?;
     rows.sort_by_key(|r| r.label.job.0);
     Ok(rows)
 }
 
-/// Refuses a merge whose runs leave some of the plan's jobs (`what`: jobs, tests) out,
-/// naming the missing shards and a few of the jobs.
-fn check_covered(machine: &str, runs: &[&Input], missing: &[&str], what: &str) -> Result<()> {
+/// Refuses a merge whose runs leave some of the plan's jobs (`what`: jobs, tests) out, those
+/// not `covered`, naming the missing shards and a few of the jobs.
+fn check_covered(
+    machine: &str,
+    runs: &[&Input],
+    what: &str,
+    covered: impl Fn(&crate::suite::partition::PlannedJob) -> bool,
+) -> Result<()> {
+    let missing: Vec<&str> = runs[0]
+        .plan
+        .jobs
+        .iter()
+        .filter(|j| !covered(j))
+        .map(|j| j.key.as_str())
+        .collect();
     if missing.is_empty() {
         return Ok(());
     }
@@ -565,20 +570,14 @@ fn conformance_outcomes(
         }
     }
     let plan = &runs[0].plan;
-    let missing: Vec<&str> = plan
-        .jobs
-        .iter()
-        .filter(|j| !seen.contains_key(&j.key))
-        .map(|j| j.key.as_str())
-        .collect();
-    check_covered(machine, runs, &missing, "tests")?;
+    check_covered(machine, runs, "tests", |j| seen.contains_key(&j.key))?;
     let order: BTreeMap<&str, usize> = plan
         .jobs
         .iter()
         .enumerate()
         .map(|(i, j)| (j.key.as_str(), i))
         .collect();
-    all.sort_by_key(|o| {
+    all.sort_by_cached_key(|o| {
         order
             .get(format!("{}|conformance|{}", o.plugin, o.test).as_str())
             .copied()

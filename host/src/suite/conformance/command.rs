@@ -649,9 +649,9 @@ fn conformance_plan(
     knobs: &[(String, String)],
     filters: &[super::gate::Filter],
 ) -> crate::suite::partition::PlanFile {
-    let tests: Vec<(String, &std::path::Path)> = cases
+    let tests: Vec<(String, Option<&std::path::Path>)> = cases
         .iter()
-        .map(|c| (c.name.clone(), c.svg.as_path()))
+        .map(|c| (c.name.clone(), Some(c.svg.as_path())))
         .collect();
     let filters: Vec<&str> = filters.iter().map(|f| f.text.as_str()).collect();
     let options = serde_json::json!({ "suite": "conformance", "knobs": knobs, "filter": filters });
