@@ -253,9 +253,10 @@ pub fn host_cost(reg: &load::Registry) -> Result<HostCost> {
             let svg = std::fs::read(&scene_path)?;
             let base = scene_path.parent().map(PathBuf::from).unwrap_or_default();
             let mut ratios = Vec::new();
+            // Three interleaved rounds of 15 frames each way; the median ratio.
             for _ in 0..3 {
-                let d = direct_round(&svg, &base, w, h, 5, 30)?;
-                let (wk, _) = worker_round(resvg, &scenes, 512, fixed(30), true)?;
+                let d = direct_round(&svg, &base, w, h, 5, 15)?;
+                let (wk, _) = worker_round(resvg, &scenes, 512, fixed(15), true)?;
                 ratios.push(wk / d);
             }
             ratios.sort_by(f64::total_cmp);
@@ -479,7 +480,8 @@ fn lyon_direct_round(
             } else {
                 lyon::tessellation::FillRule::NonZero
             };
-            let mut buffers: VertexBuffers<Point, u32> = VertexBuffers::new();
+            // As the lyon plugin does: `VertexBuffers::new()` reserves 8 KB per mesh.
+            let mut buffers: VertexBuffers<Point, u32> = VertexBuffers::with_capacity(0, 0);
             tess.tessellate_path(
                 &lp,
                 &FillOptions::tolerance(tolerance).with_fill_rule(rule),

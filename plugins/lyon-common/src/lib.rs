@@ -269,7 +269,9 @@ impl SceneTessellator {
                 })
                 .and_then(to_lyon)
         };
-        let mut buffers: VertexBuffers<api::Point, u32> = VertexBuffers::new();
+        // Empty, not `VertexBuffers::new()`: that reserves 512 vertices and 1024 indices (8 KB)
+        // per mesh, so a 100k-primitive scene allocated and faulted in 800 MB per call.
+        let mut buffers: VertexBuffers<api::Point, u32> = VertexBuffers::with_capacity(0, 0);
         let result = match cmd {
             Command::Fill(f) => {
                 let rule = match fill_rule(f.rule) {
@@ -356,6 +358,46 @@ impl SceneTessellator {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_small_mesh_holds_little_memory() {
+        let p = |x: f32, y: f32| api::Point { x, y };
+        let paths = vec![api::Path {
+            verbs: vec![
+                api::Verb::MOVE_TO,
+                api::Verb::LINE_TO,
+                api::Verb::LINE_TO,
+                api::Verb::CLOSE,
+            ]
+            .into(),
+            points: vec![p(0.0, 0.0), p(10.0, 0.0), p(0.0, 10.0)].into(),
+        }];
+        let fill = Command::Fill(api::Fill {
+            path: 0,
+            transform: api::Transform::IDENTITY,
+            paint: api::Paint::Solid(api::Color::default()),
+            opacity: 1.0,
+            rule: api::FillRule::NON_ZERO,
+            anti_alias: true,
+        });
+        let options = TessOptions {
+            tolerance: 0.1,
+            strokes: true,
+        };
+        let mesh = SceneTessellator::default()
+            .command_mesh(&paths, &fill, 0, options)
+            .expect("a fill")
+            .expect("tessellates");
+        assert_eq!((mesh.vertices.len(), mesh.indices.len()), (3, 3));
+        // lyon's `VertexBuffers::new()` reserves 512 vertices and 1024 indices (8 KB): with
+        // 100k primitives that was 800 MB a call, and the scaling suite timed page faults.
+        assert!(
+            mesh.vertices.capacity() <= 16,
+            "{}",
+            mesh.vertices.capacity()
+        );
+        assert!(mesh.indices.capacity() <= 16, "{}", mesh.indices.capacity());
+    }
 
     #[test]
     fn dashing_keeps_on_lengths() {
