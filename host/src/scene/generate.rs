@@ -7,6 +7,31 @@ use std::fmt::Write;
 
 use crate::analyze::SplitMix64;
 
+/// A point written with `DIGITS` decimals, by integer arithmetic: `{:.3}` on floats goes
+/// through exact decimal conversion, which made writing a 100k-primitive scene slower than
+/// parsing it.
+#[derive(Clone, Copy)]
+struct Fixed<const DIGITS: u32>(f64, f64);
+
+impl<const DIGITS: u32> Fixed<DIGITS> {
+    fn coord(f: &mut std::fmt::Formatter<'_>, v: f64) -> std::fmt::Result {
+        let scale = 10i64.pow(DIGITS);
+        let n = (v * scale as f64).round() as i64;
+        let sign = if n < 0 { "-" } else { "" };
+        let a = n.unsigned_abs();
+        let s = scale as u64;
+        write!(f, "{sign}{}.{:0w$}", a / s, a % s, w = DIGITS as usize)
+    }
+}
+
+impl<const DIGITS: u32> std::fmt::Display for Fixed<DIGITS> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        Self::coord(f, self.0)?;
+        f.write_str(" ")?;
+        Self::coord(f, self.1)
+    }
+}
+
 /// A kind of primitive.
 #[derive(
     Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
@@ -162,15 +187,23 @@ pub fn generate(o: &GenerateOptions) -> String {
             let t = a + rot;
             (cx + k * r * t.cos(), cy + k * r * t.sin())
         };
-        let f = |p: (f64, f64)| format!("{:.3} {:.3}", p.0, p.1);
+        let f = |p: (f64, f64)| Fixed::<3>(p.0, p.1);
         let d = match o.kind {
             Primitive::Triangle => {
                 let p: Vec<_> = (0..3).map(|i| at(i as f64 * TAU / 3.0, 1.0)).collect();
                 format!("M{}L{}L{}Z", f(p[0]), f(p[1]), f(p[2]))
             }
             Primitive::Polygon => {
-                let p: Vec<String> = (0..6).map(|i| f(at(i as f64 * TAU / 6.0, 1.0))).collect();
-                format!("M{}Z", p.join("L"))
+                let mut d = String::with_capacity(96);
+                for i in 0..6 {
+                    let _ = write!(
+                        d,
+                        "{}{}",
+                        if i == 0 { 'M' } else { 'L' },
+                        f(at(i as f64 * TAU / 6.0, 1.0))
+                    );
+                }
+                d + "Z"
             }
             Primitive::Quad => {
                 let mut d = format!("M{}", f(at(0.0, 1.0)));
@@ -303,9 +336,9 @@ fn generate_thesis(o: &GenerateOptions) -> String {
         let (c, sn) = (rot.cos(), rot.sin());
         let at = |p: (f64, f64)| {
             let (x, y) = (p.0 * scale, p.1 * scale);
-            format!("{:.4} {:.4}", cx + x * c - y * sn, cy + x * sn + y * c)
+            Fixed::<4>(cx + x * c - y * sn, cy + x * sn + y * c)
         };
-        let mut d = String::new();
+        let mut d = String::with_capacity(96);
         let mut k = 0;
         for v in verbs.chars() {
             let take = match v {
@@ -315,8 +348,9 @@ fn generate_thesis(o: &GenerateOptions) -> String {
                 _ => 0,
             };
             d.push(v);
-            let parts: Vec<String> = pts[k..k + take].iter().map(|&p| at(p)).collect();
-            d += &parts.join(" ");
+            for (j, &p) in pts[k..k + take].iter().enumerate() {
+                let _ = write!(d, "{}{}", if j == 0 { "" } else { " " }, at(p));
+            }
             k += take;
         }
         let hue = (i * 360 / n.max(1)) as u32;
@@ -337,6 +371,25 @@ fn generate_thesis(o: &GenerateOptions) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_points_round_as_float_formatting_does() {
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..10_000 {
+            let v = (unit(&mut rng) - 0.5) * 2000.0;
+            let text = Fixed::<3>(v, -v / 7.0).to_string();
+            let (a, b) = text.split_once(' ').expect("two numbers");
+            for (t, want) in [(a, v), (b, -v / 7.0)] {
+                assert_eq!(t.split_once('.').map(|(_, d)| d.len()), Some(3), "{t}");
+                assert!(
+                    (t.parse::<f64>().unwrap() - want).abs() <= 0.0005 + 1e-9,
+                    "{t} {want}"
+                );
+            }
+        }
+        assert_eq!(Fixed::<4>(-0.00004, 12.5).to_string(), "0.0000 12.5000");
+        assert_eq!(Fixed::<3>(-1.25, 0.0625).to_string(), "-1.250 0.063");
+    }
 
     #[test]
     fn deterministic_for_a_seed_and_counts_primitives() {
