@@ -84,6 +84,8 @@ pub struct ScalingPoint {
     pub n: usize,
     /// Output triangles.
     pub triangles: usize,
+    /// Output vertices (for a fill, about one per flattened segment).
+    pub vertices: usize,
     /// Median time in milliseconds.
     pub median_ms: f64,
 }
@@ -97,14 +99,16 @@ pub struct ScalingFit {
     pub primitive: String,
     /// `low` (1..=1000 primitives), `high` (1000..) or `all`.
     pub series: String,
-    /// `primitives` (ms against count) or `triangles` (ms against output triangles).
+    /// `primitives` (ms against count), `triangles` or `vertices` (ms against output triangles
+    /// or vertices: per unit of work, where a generator's primitives change size with N).
     pub x: String,
     /// The line (slope in ms per unit of x, intercept in ms).
     pub fit: LineFit,
 }
 
 /// Fits time against primitive count per (plugin, primitive) for the low series (n <= 1000),
-/// the high series (n >= 1000) and all points, and time against output triangles over all.
+/// the high series (n >= 1000) and all points, and time against output triangles and vertices
+/// over all.
 pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
     let mut keys: Vec<(String, String)> = points
         .iter()
@@ -140,18 +144,27 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
                 });
             }
         }
-        let pts: Vec<(f64, f64)> = of
-            .iter()
-            .map(|p| (p.triangles as f64, p.median_ms))
-            .collect();
-        if let Some(fit) = fit_line(&pts) {
-            out.push(ScalingFit {
-                plugin,
-                primitive,
-                series: "all".into(),
-                x: "triangles".into(),
-                fit,
-            });
+        for x in ["triangles", "vertices"] {
+            let pts: Vec<(f64, f64)> = of
+                .iter()
+                .map(|p| {
+                    let units = if x == "triangles" {
+                        p.triangles
+                    } else {
+                        p.vertices
+                    };
+                    (units as f64, p.median_ms)
+                })
+                .collect();
+            if let Some(fit) = fit_line(&pts) {
+                out.push(ScalingFit {
+                    plugin: plugin.clone(),
+                    primitive: primitive.clone(),
+                    series: "all".into(),
+                    x: x.into(),
+                    fit,
+                });
+            }
         }
     }
     out

@@ -237,6 +237,7 @@ pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
                 primitive: r.label.primitive.clone()?,
                 n: r.label.primitives?,
                 triangles: r.triangles?,
+                vertices: r.vertices?,
                 median_ms: r.tessellate.as_ref()?.median / 1e6,
             })
         })

@@ -262,17 +262,21 @@ pub fn status_cell(r: &Row) -> String {
 /// wrong picture.
 pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
     let mut out = Vec::new();
-    for r in rows {
+    // A sweep point that is the render suite's row is said once, under the render row.
+    for r in rows
+        .iter()
+        .filter(|r| !r.device.contains_key("measured_as"))
+    {
+        let what = match &r.label.setting {
+            Some(s) => format!("{} / {} [{s}]", r.label.plugin, r.label.scene),
+            None => format!("{} / {}", r.label.plugin, r.label.scene),
+        };
         if let Some(why) = &r.noisy {
-            out.push(format!(
-                "noisy: {} / {}: {why}",
-                r.label.plugin, r.label.scene
-            ));
+            out.push(format!("noisy: {what}: {why}"));
         }
         if let Some(why) = r.wrong_image() {
             out.push(format!(
-                "wrong image: {} / {}: {why} (its timings time a wrong picture; `compare` does not judge them)",
-                r.label.plugin, r.label.scene
+                "wrong image: {what}: {why} (its timings time a wrong picture; `compare` does not judge them)"
             ));
         }
     }
@@ -334,6 +338,7 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
         "intercept ms (95% CI)",
         "r2",
         "us/triangle",
+        "us/vertex",
         "thesis (lyon)",
     ]);
     let fits = scaling_fits(&scaling_points(rows));
@@ -350,11 +355,12 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
                 .unwrap_or_else(|| "-".into()),
             None => "other generator".into(),
         };
-        let per_triangle = fits
-            .iter()
-            .find(|g| g.x == "triangles" && g.plugin == f.plugin && g.primitive == f.primitive)
-            .map(|g| format!("{:.4}", g.fit.slope * 1e3))
-            .unwrap_or_else(|| "-".into());
+        let per = |x: &str| {
+            fits.iter()
+                .find(|g| g.x == x && g.plugin == f.plugin && g.primitive == f.primitive)
+                .map(|g| format!("{:.4} (r2 {:.3})", g.fit.slope * 1e3, g.fit.r2))
+                .unwrap_or_else(|| "-".into())
+        };
         t.add_row([
             f.plugin.clone(),
             f.primitive.clone(),
@@ -362,7 +368,8 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
             format!("{:.4} ± {:.4}", f.fit.slope * 1e3, f.fit.slope_ci * 1e3),
             format!("{:+.4} ± {:.4}", f.fit.intercept, f.fit.intercept_ci),
             format!("{:.4}", f.fit.r2),
-            per_triangle,
+            per("triangles"),
+            per("vertices"),
             thesis,
         ]);
     }
