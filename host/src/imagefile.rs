@@ -13,6 +13,9 @@ pub fn write(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std::io::Resu
     let mut enc = png::Encoder::new(file, width, height);
     enc.set_color(png::ColorType::Rgba);
     enc.set_depth(png::BitDepth::Eight);
+    // Fast deflate: frames, diffs and heat maps are written by the hundred, and the default
+    // level made the end of a run spend a second compressing them.
+    enc.set_compression(png::Compression::Fast);
     let mut w = enc.write_header().map_err(std::io::Error::other)?;
     w.write_image_data(rgba).map_err(std::io::Error::other)?;
     w.finish().map_err(std::io::Error::other)

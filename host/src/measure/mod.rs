@@ -419,6 +419,10 @@ pub struct Sampling {
     pub dry: String,
     /// The wet series, likewise.
     pub wet: String,
+    /// The sampling budget the job had, in ms: absent with fixed counts; half the suite's for
+    /// a GPU renderer on a software adapter.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget_ms: Option<u64>,
 }
 
 /// Area conservation of a tessellation: for each fill, the summed triangle area against the
@@ -612,6 +616,7 @@ impl Row {
             batch: s.batch.max(1),
             dry: s.dry_end,
             wet: s.wet_end,
+            budget_ms: s.budget_ms,
         });
         row
     }

@@ -195,6 +195,10 @@ pub struct RenderSamples {
     /// How the wet series ended.
     #[serde(default)]
     pub wet_end: String,
+    /// The sampling budget the job had, in ms (adaptive sampling only; a GPU renderer on a
+    /// software adapter gets half the suite's).
+    #[serde(default)]
+    pub budget_ms: Option<u64>,
 }
 
 fn one() -> u32 {

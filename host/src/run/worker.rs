@@ -249,11 +249,22 @@ pub fn render_job(
     let device = check(Stage::Init, r.init(&init))?;
     let init_ns = nanos(t);
     drop(init_range);
-    let plugin = r
-        .info()
-        .into_result()
+    let info = r.info().into_result().ok();
+    let plugin = info
+        .as_ref()
         .map(|i| i.name.to_string())
-        .unwrap_or_else(|_| "renderer".into());
+        .unwrap_or_else(|| "renderer".into());
+    // A GPU renderer on a software adapter times llvmpipe, not itself: half the budget.
+    let on_software = info
+        .as_ref()
+        .is_some_and(|i| i.kind == vgpu_plugin_api::RendererKind::GPU)
+        && crate::run::plan::software_adapter(
+            &device
+                .iter()
+                .map(|p| (p.key.to_string(), p.value.to_string()))
+                .collect(),
+        )
+        .is_some();
     let span = |what: &str| span(&plugin, what);
     let knobs = RSlice::from_slice(&job.knobs);
     let (w, h) = (job.width, job.height);
@@ -271,7 +282,10 @@ pub fn render_job(
     let cold_render_ns = nanos(t);
     drop(g);
 
-    let n = job.samples;
+    let mut n = job.samples;
+    if on_software && n.target_ci > 0.0 {
+        n.budget_ms /= 2;
+    }
     // The job's sampling budget, counted from the end of the cold frame.
     let started = Instant::now();
     let over = |share: u32| {
@@ -411,6 +425,7 @@ pub fn render_job(
         batch,
         dry_end: dry_end.to_string(),
         wet_end: wet_end.to_string(),
+        budget_ms: (n.budget_ms > 0).then_some(n.budget_ms),
     })
 }
 

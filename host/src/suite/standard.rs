@@ -84,7 +84,8 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = ScalingLayout::Both)]
     pub scaling_layout: ScalingLayout,
     /// Timed calls per tessellation job: exactly N (within `--tess-budget-ms`). Default:
-    /// adaptive, until the median's 95% interval is within `--precision` (at most 40).
+    /// adaptive, until the median's 95% interval is within `--precision` (at most 40; a
+    /// scaling or tolerance point: within 5%, at most 20).
     #[arg(long, value_name = "N", value_parser = parse_count)]
     pub tess_samples: Option<usize>,
     /// Discarded tessellation calls before the timed ones.

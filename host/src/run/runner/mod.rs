@@ -27,6 +27,9 @@ use crate::run::plan::{Job, JobKind, SceneEntry};
 use crate::run::process::{ForkWatch, State};
 use crate::run::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
 
+/// Most timed calls of one adaptive scaling or tolerance point.
+const SCALING_SAMPLES: usize = 20;
+
 /// Options of a run's execution.
 #[derive(Clone, Debug)]
 pub struct RunOptions {
@@ -345,24 +348,36 @@ impl<'a> Runner<'a> {
                     image_out,
                 })
             }
-            JobKind::Tessellate { measure_error } => Request::Tessellate(TessJob {
-                plugin: job.label.plugin.clone(),
-                job: job.label.job,
-                scene_file,
-                knobs: job.knobs.clone(),
-                warmup: self.options.tess_warmup,
-                samples: self.options.tess_samples.max(1),
-                budget_ms: self.options.tess_budget_ms,
-                // A scaling point is one of many a fit weighs: 3% is enough there.
-                target_ci: if job.label.suite == crate::measure::Suite::Scaling
-                    && self.options.tess_target_ci > 0.0
-                {
-                    self.options.tess_target_ci.max(0.03)
-                } else {
-                    self.options.tess_target_ci
-                },
-                return_meshes: measure_error,
-            }),
+            JobKind::Tessellate { measure_error } => {
+                // A scaling or tolerance point is one of the dozen on a curve: adaptive, it
+                // stops at a 5% interval or 20 samples (the fits' r2 and slope CIs say what
+                // that gives), as the render sweep's points do.
+                let adaptive = self.options.tess_target_ci > 0.0;
+                let scaling = adaptive
+                    && matches!(
+                        job.label.suite,
+                        crate::measure::Suite::Scaling | crate::measure::Suite::Tolerance
+                    );
+                Request::Tessellate(TessJob {
+                    plugin: job.label.plugin.clone(),
+                    job: job.label.job,
+                    scene_file,
+                    knobs: job.knobs.clone(),
+                    warmup: self.options.tess_warmup,
+                    samples: if scaling {
+                        self.options.tess_samples.clamp(1, SCALING_SAMPLES)
+                    } else {
+                        self.options.tess_samples.max(1)
+                    },
+                    budget_ms: self.options.tess_budget_ms,
+                    target_ci: if scaling {
+                        self.options.tess_target_ci.max(0.05)
+                    } else {
+                        self.options.tess_target_ci
+                    },
+                    return_meshes: measure_error,
+                })
+            }
         };
         let timeout = self.options.timeout;
         let started = Instant::now();
