@@ -70,7 +70,18 @@ fn every_stage_is_a_range_named_for_the_tool_and_samples_are_marks() {
     assert_eq!(count("null/plain.svg/init"), 1);
     assert_eq!(count("null/plain.svg/prepare (cold)"), 1);
     assert_eq!(count("null/plain.svg/render (cold)"), 1);
-    assert_eq!(count("null/plain.svg/render (dry)"), 2);
+    // Two dry samples: a range per (prepare, frame) pair, or one per sample when batched.
+    let dry_batch = rows(&only_run_dir(out.path()))
+        .iter()
+        .find(|r| r["plugin"] == "null")
+        .and_then(|r| r["sampling"]["dry_batch"].as_u64())
+        .unwrap_or(1);
+    if dry_batch == 1 {
+        assert_eq!(count("null/plain.svg/render (dry)"), 2);
+    } else {
+        assert_eq!(count("null/plain.svg/dry (batch)"), 2);
+        assert_eq!(count("null/plain.svg/render (dry)"), 0);
+    }
     assert_eq!(count("null/plain.svg/render (warm-up)"), 1);
     assert_eq!(count("null/plain.svg/render"), 3);
     assert!(count("null/plain.svg/readback") >= 1);

@@ -423,6 +423,17 @@ pub struct Sampling {
     /// a GPU renderer on a software adapter.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub budget_ms: Option<u64>,
+    /// (prepare + frame) pairs timed together per dry sample.
+    #[serde(default = "one", skip_serializing_if = "is_one")]
+    pub dry_batch: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn is_one(v: &u32) -> bool {
+    *v == 1
 }
 
 /// Area conservation of a tessellation: for each fill, the summed triangle area against the
@@ -617,6 +628,7 @@ impl Row {
             dry: s.dry_end,
             wet: s.wet_end,
             budget_ms: s.budget_ms,
+            dry_batch: s.dry_batch.max(1),
         });
         row
     }

@@ -199,6 +199,9 @@ pub struct RenderSamples {
     /// software adapter gets half the suite's).
     #[serde(default)]
     pub budget_ms: Option<u64>,
+    /// (prepare + frame) pairs timed together per dry sample; `dry_ns` holds per-pair times.
+    #[serde(default = "one")]
+    pub dry_batch: u32,
 }
 
 fn one() -> u32 {

@@ -300,25 +300,36 @@ pub fn render_job(
     let slow = n.budget_ms > 0 && cold_render_ns / 1_000_000 > n.budget_ms / 10;
     let (min_dry, min_wet) = if slow { (1, 3) } else { (3, 5) };
     let mut dry_end = Stop::Count;
+    // Sub-millisecond dry samples are batched as wet frames are: k (prepare + frame) pairs per
+    // sample, k from the cold pair (never faster than a warm one, so k errs small).
+    let dry_batch = batch_for(&[cold_prepare_ns + cold_render_ns]);
     for i in 0..n.dry {
         if let Some(end) = should_stop(&dry_ns, min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;
         }
         trace::mark(&format!("{plugin}/{scene_name}/dry sample {i}"));
-        let g = span("prepare");
-        let t0 = Instant::now();
-        check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
-        let t1 = Instant::now();
-        drop(g);
-        let g = span("render (dry)");
-        let t1b = Instant::now();
-        check(Stage::Render, r.render())?;
-        let t2 = Instant::now();
-        drop(g);
-        let t2 = t2 - (t1b - t1);
-        prepare_ns.push((t1 - t0).as_nanos() as u64);
-        dry_ns.push((t2 - t0).as_nanos() as u64);
+        let (mut prepare, mut dry) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
+        // One range per pair, or per sample when batched (as wet samples are).
+        let batched = (dry_batch > 1).then(|| span("dry (batch)"));
+        let pair_span = |what: &str| (dry_batch == 1).then(|| span(what));
+        for _ in 0..dry_batch {
+            let g = pair_span("prepare");
+            let t0 = Instant::now();
+            check(Stage::Prepare, r.prepare(&scene, w, h, knobs))?;
+            let t1 = Instant::now();
+            drop(g);
+            let g = pair_span("render (dry)");
+            let t1b = Instant::now();
+            check(Stage::Render, r.render())?;
+            let t2 = Instant::now();
+            drop(g);
+            prepare += t1 - t0;
+            dry += (t1 - t0) + (t2 - t1b);
+        }
+        drop(batched);
+        prepare_ns.push(prepare.as_nanos() as u64 / dry_batch as u64);
+        dry_ns.push(dry.as_nanos() as u64 / dry_batch as u64);
     }
     if n.target_ci == 0.0 && dry_ns.len() == n.dry {
         dry_end = Stop::Fixed;
@@ -426,6 +437,7 @@ pub fn render_job(
         dry_end: dry_end.to_string(),
         wet_end: wet_end.to_string(),
         budget_ms: (n.budget_ms > 0).then_some(n.budget_ms),
+        dry_batch,
     })
 }
 
