@@ -1,7 +1,8 @@
 //! `--partition K/N` and `host merge`: three shards merged are the unpartitioned run's job set
 //! (keys and statuses); a shard of another plan, a missing shard and the same shard twice are
 //! refused with one line; an interrupted shard resumes without duplicates; two machines merge
-//! side by side. Slurm: a 3-task job array on a single-node cluster started here.
+//! side by side. Slurm: a 3-task job array on a single-node cluster started here. Stability
+//! and effects shards merge into the whole run's verdicts and pairs.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -443,4 +444,120 @@ fn conformance_shards_gate_on_their_own_tests_and_merge_into_the_whole_verdicts(
         "{}",
         run.stderr()
     );
+}
+
+/// The lines of a CSV file, sorted, keeping only the columns `keep` (by index).
+fn csv_lines(path: &Path, keep: &[usize]) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut v: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            keep.iter()
+                .map(|&i| cells.get(i).copied().unwrap_or(""))
+                .collect::<Vec<_>>()
+                .join(",")
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn stability_and_effects_shards_merge_into_the_whole_analysis() {
+    let out = tempfile::tempdir().unwrap();
+    let o = out.path().to_str().unwrap();
+    let merge = |name: &str, shards: &[String]| {
+        let merged = out.path().join(name);
+        let mut args = vec!["merge", merged.to_str().unwrap()];
+        args.extend(shards.iter().map(String::as_str));
+        host(&args, None).ok();
+        merged
+    };
+    // Stability: every verdict, metamorphic step included, as the whole run has them.
+    let st = [
+        "stability",
+        "--plugin",
+        "resvg",
+        "--plugin",
+        "lyon",
+        "--out",
+        o,
+    ];
+    host(&[&st[..], &["--name", "st"]].concat(), None).ok();
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let name = format!("st{k}");
+        let text = host(
+            &[
+                &st[..],
+                &["--name", &name, "--partition", &format!("{k}/2")],
+            ]
+            .concat(),
+            None,
+        )
+        .ok();
+        assert!(text.contains("results:"), "{text}");
+        shards.push(format!("{o}/{name}"));
+    }
+    let merged = merge("st-merged", &shards);
+    same_jobs(&job_set(&merged), &job_set(&out.path().join("st")));
+    // plugin, role, case, status, verdict, mean error, differing share.
+    let cols = [0, 1, 2, 3, 4, 5, 6];
+    assert_eq!(
+        csv_lines(&merged.join("stability.csv"), &cols),
+        csv_lines(&out.path().join("st/stability.csv"), &cols)
+    );
+    assert!(csv_lines(&merged.join("stability.csv"), &[2])
+        .iter()
+        .any(|c| c.starts_with("metamorphic")));
+    assert!(merged.join("plots/stability.svg").is_file());
+    let page = std::fs::read_to_string(merged.join("report.html")).unwrap();
+    assert!(
+        page.contains("Metamorphic breakdown"),
+        "not the stability report"
+    );
+    // Effects: the same pairs and rounds, each effect's both sides in one shard.
+    let ef = [
+        "effects", "--plugin", "resvg", "--rounds", "2", "--frames", "3", "--shapes", "10",
+        "--out", o,
+    ];
+    host(&[&ef[..], &["--name", "ef"]].concat(), None).ok();
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let name = format!("ef{k}");
+        host(
+            &[
+                &ef[..],
+                &["--name", &name, "--partition", &format!("{k}/3")],
+            ]
+            .concat(),
+            None,
+        )
+        .ok();
+        shards.push(format!("{o}/{name}"));
+    }
+    let merged = merge("ef-merged", &shards);
+    same_jobs(&job_set(&merged), &job_set(&out.path().join("ef")));
+    // plugin, effect, rounds, status: timings differ from run to run, what was measured not.
+    let cols = [0, 1, 3, 9];
+    let whole = csv_lines(&out.path().join("ef/effects.csv"), &cols);
+    assert_eq!(csv_lines(&merged.join("effects.csv"), &cols), whole);
+    assert!(whole.iter().any(|l| l.ends_with(",2,ok")), "{whole:?}");
+    // A stability shard and an effects shard are two plans.
+    let run = host(
+        &[
+            "merge",
+            &format!("{o}/mixed"),
+            &format!("{o}/st1"),
+            &format!("{o}/ef1"),
+        ],
+        None,
+    );
+    assert!(
+        run.stderr().contains("a different plan"),
+        "{}",
+        run.stderr()
+    );
+    assert!(!out.path().join("mixed").exists());
 }

@@ -296,6 +296,13 @@ pub struct EffectsArgs {
     /// Name the run folder (`<out>/NAME` instead of a timestamp; refused if it exists).
     #[arg(long, value_name = "NAME", value_parser = crate::report::parse_run_name)]
     pub name: Option<String>,
+    /// Run one shard of the plan, `K/N`, `hash:K/N` (default) or `count:K/N`; `host merge`
+    /// puts the shards together (every round of both sides of an effect stays in one shard).
+    #[arg(long, value_name = "K/N", value_parser = crate::suite::partition::parse_partition)]
+    pub partition: Option<crate::suite::partition::Partition>,
+    /// This machine's name in `run.json` and in merges. Default: the host name.
+    #[arg(long, value_name = "NAME")]
+    pub machine: Option<String>,
 }
 
 /// Runs `host effects`: each effect's cost as the ratio of paired scenes with and without it.
@@ -358,13 +365,24 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
             }
         }
     }
-    let info = tool_run_info(
-        run_id,
-        serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes }),
+    let options = serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes });
+    let (jobs, plan_file, record) = crate::suite::partition::plan_tool(
+        serde_json::json!({ "suite": "effects", "options": options }),
         &renderers,
-        &[],
-    );
+        &scenes,
+        jobs,
+        args.partition,
+    )?;
+    let mut info = tool_run_info(run_id, options, &renderers, &[]);
+    info.plan = Some(record);
+    if let Some(name) = &args.machine {
+        info.machine.name = name.clone();
+    }
     info.write(&run_dir)?;
+    std::fs::write(
+        run_dir.join("plan.json"),
+        serde_json::to_string_pretty(&plan_file)?,
+    )?;
     let options = RunOptions {
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
@@ -377,7 +395,28 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs(&renderers, &scenes, &jobs, options)?;
-    let costs = crate::suite::effects::aggregate(&rows, &pairs);
+    let info = finish_run_info(info, &run_dir)?;
+    let report = analyze(&run_dir, &info, &rows)?;
+    crate::outln!(
+        "results: {} (report: {})",
+        run_dir.display(),
+        report.display()
+    );
+    Ok(())
+}
+
+/// An effects run's costs, `effects.csv`, table and report from its rows (`host effects`, and
+/// `host merge` of its shards); the pairs and rounds come from `run.json`'s options. Returns
+/// the report's path.
+pub(crate) fn analyze(
+    run_dir: &std::path::Path,
+    info: &crate::report::RunInfo,
+    rows: &[crate::measure::Row],
+) -> Result<PathBuf> {
+    let option = |k: &str| info.args.get(k).and_then(|v| v.as_u64()).unwrap_or(0) as usize;
+    let (shapes, rounds) = (option("shapes"), option("rounds"));
+    let pairs = crate::suite::effects::pairs(shapes.max(1));
+    let costs = crate::suite::effects::aggregate(rows, &pairs);
     let mut w = csv::Writer::from_path(run_dir.join("effects.csv"))?;
     for c in &costs {
         w.serialize(c)?;
@@ -419,22 +458,14 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
     }
     crate::outln!("{t}");
     let how = format!(
-        "each pair: the same {} shapes with and without the effect; {} rounds, alternating order",
-        args.shapes, args.rounds
+        "each pair: the same {shapes} shapes with and without the effect; {rounds} rounds, alternating order"
     );
     crate::outln!("{how}");
-    let info = finish_run_info(info, &run_dir)?;
-    let report =
-        crate::report::html::Page::new(&info, &format!("vgpu-bench effects {}", info.run_id))
-            .heading("What each effect costs")
-            .table(&t)
-            .text(&how)
-            .lines(&crate::report::terminal::status_counts(&rows))
-            .write(&run_dir)?;
-    crate::outln!(
-        "results: {} (report: {})",
-        run_dir.display(),
-        report.display()
-    );
-    Ok(())
+    crate::report::html::Page::new(info, &format!("vgpu-bench effects {}", info.run_id))
+        .heading("What each effect costs")
+        .table(&t)
+        .text(&how)
+        .lines(&crate::report::terminal::status_counts(rows))
+        .write(run_dir)
+        .map_err(Into::into)
 }

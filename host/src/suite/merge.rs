@@ -62,6 +62,19 @@ impl Input {
         self.dir.join("conformance.csv").is_file()
     }
 
+    /// Which command made the run: its analysis is redone from the merged rows.
+    fn kind(&self) -> &'static str {
+        if self.dir.join("stability.csv").is_file() {
+            "stability"
+        } else if self.dir.join("effects.csv").is_file() {
+            "effects"
+        } else if self.is_conformance() {
+            "conformance"
+        } else {
+            "run"
+        }
+    }
+
     fn machine(&self) -> String {
         if self.info.machine.name.is_empty() {
             "unknown".into()
@@ -122,7 +135,16 @@ pub fn run(args: &MergeArgs) -> Result<crate::suite::Outcome> {
     for i in &inputs {
         machines.entry(i.machine()).or_default().push(i);
     }
-    if inputs.iter().any(Input::is_conformance) {
+    if let Some(other) = inputs.iter().find(|i| i.kind() != first.kind()) {
+        bail!(
+            "{}: a `host {}` run, unlike {} (`host {}`)",
+            other.dir.display(),
+            other.kind(),
+            first.dir.display(),
+            first.kind()
+        );
+    }
+    if first.is_conformance() {
         return merge_conformance(args, &machines);
     }
     let mut merged: BTreeMap<String, Vec<Row>> = BTreeMap::new();
@@ -139,6 +161,23 @@ pub fn run(args: &MergeArgs) -> Result<crate::suite::Outcome> {
             args.out.clone()
         };
         write_machine(&dir, runs, &merged[name])?;
+        // A stability or effects run's own analysis, from the merged rows and images.
+        let info = RunInfo::read(&dir)?;
+        match first.kind() {
+            "stability" => {
+                let mut names: Vec<String> = Vec::new();
+                for p in &info.plugins {
+                    if !names.contains(&p.name) {
+                        names.push(p.name.clone());
+                    }
+                }
+                crate::suite::stability::analyze(&dir, &info, &merged[name], &names)?;
+            }
+            "effects" => {
+                crate::suite::effects::analyze(&dir, &info, &merged[name])?;
+            }
+            _ => {}
+        }
     }
     let total: usize = merged.values().map(Vec::len).sum();
     if several {

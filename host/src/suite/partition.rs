@@ -4,8 +4,10 @@
 //!
 //! Jobs are sharded in units that must run together: a renderer's render job and its sweep
 //! points on one scene (the sweep's default point reuses the render row), a tessellator's
-//! whole scaling series (a series stops climbing where a call got too slow), and any other
-//! job alone. A shard is thus the same jobs, with the same statuses, as they have in the
+//! whole scaling series (a series stops climbing where a call got too slow), a renderer's
+//! metamorphic scenes in `host stability` (each variant is judged against the base), every
+//! round of both sides of one effect pair in `host effects` (the ratio is per round), and any
+//! other job alone. A shard is thus the same jobs, with the same statuses, as they have in the
 //! unpartitioned run.
 
 use std::hash::Hasher;
@@ -99,6 +101,14 @@ fn unit_key(job: &Job) -> String {
             l.plugin,
             l.primitive.as_deref().unwrap_or(&l.scene)
         ),
+        Suite::Stability if l.scene.starts_with("metamorphic/") => {
+            format!("{}|stability|metamorphic", l.plugin)
+        }
+        Suite::Effects => {
+            let setting = l.setting.as_deref().unwrap_or("");
+            let pair = setting.split(':').next().unwrap_or(setting);
+            format!("{}|effects|{pair}", l.plugin)
+        }
         _ => job_key(job),
     }
 }
@@ -234,6 +244,46 @@ pub fn plan_fingerprint(
         })
         .collect();
     Ok(fingerprint(&names, &files, &options, jobs))
+}
+
+/// A tool's plan (`host stability`, `host effects`): the jobs of shard `p` (all without
+/// one), `plan.json`'s content and `run.json`'s record. The caller writes both files.
+pub(crate) fn plan_tool(
+    options: serde_json::Value,
+    plugins: &[crate::load::LoadedPlugin],
+    scenes: &[crate::run::plan::SceneEntry],
+    jobs: Vec<Job>,
+    p: Option<Partition>,
+) -> anyhow::Result<(Vec<Job>, PlanFile, crate::report::PlanRecord)> {
+    let file = PlanFile {
+        fingerprint: plan_fingerprint(options, plugins, scenes, &jobs)?,
+        jobs: jobs
+            .iter()
+            .map(|j| PlannedJob {
+                job: j.label.job.0,
+                key: job_key(j),
+            })
+            .collect(),
+    };
+    let all = jobs.len();
+    let jobs = match p {
+        Some(p) => {
+            let mine = select(jobs, p);
+            crate::noteln!(
+                "host: partition {p}: {} of the plan's {all} jobs",
+                mine.len()
+            );
+            mine
+        }
+        None => jobs,
+    };
+    let record = crate::report::PlanRecord {
+        fingerprint: file.fingerprint.clone(),
+        jobs: all,
+        partition: p.map_or_else(|| "1/1".to_string(), |p| p.to_string()),
+        shard_jobs: jobs.len(),
+    };
+    Ok((jobs, file, record))
 }
 
 /// One job of a plan, as `plan.json` lists it: merge names the jobs a missing shard had.

@@ -192,6 +192,13 @@ pub struct StabilityArgs {
     /// core count.
     #[arg(long, default_value_t = default_jobs())]
     pub jobs: std::num::NonZeroUsize,
+    /// Run one shard of the plan, `K/N`, `hash:K/N` (default) or `count:K/N`; `host merge`
+    /// puts the shards together (a renderer's metamorphic scenes stay in one shard).
+    #[arg(long, value_name = "K/N", value_parser = crate::suite::partition::parse_partition)]
+    pub partition: Option<crate::suite::partition::Partition>,
+    /// This machine's name in `run.json` and in merges. Default: the host name.
+    #[arg(long, value_name = "NAME")]
+    pub machine: Option<String>,
 }
 
 /// Runs `host stability`: the hard cases and their metamorphic variants on each plugin, with
@@ -270,13 +277,29 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
             job.label.suite = crate::measure::Suite::Stability;
         }
     }
-    let info = tool_run_info(
+    // The plan: the cases by name and content, not where they lie.
+    let (jobs, plan_file, record) = crate::suite::partition::plan_tool(
+        serde_json::json!({ "suite": "stability", "size": args.size }),
+        &plugins,
+        &scenes,
+        jobs,
+        args.partition,
+    )?;
+    let mut info = tool_run_info(
         run_id,
         serde_json::json!({ "assets": hard, "size": args.size }),
         &plugins,
         &[],
     );
+    info.plan = Some(record);
+    if let Some(name) = &args.machine {
+        info.machine.name = name.clone();
+    }
     info.write(&run_dir)?;
+    std::fs::write(
+        run_dir.join("plan.json"),
+        serde_json::to_string_pretty(&plan_file)?,
+    )?;
     let options = RunOptions {
         timeout: Duration::from_secs(args.timeout.max(1)),
         init: InitOptions {
@@ -293,6 +316,36 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs_on(&plugins, &scenes, &jobs, options, args.jobs.get())?;
+    let names: Vec<String> = plugins
+        .iter()
+        .flat_map(|p| {
+            [
+                p.renderer.as_ref().map(|r| r.name.to_string()),
+                p.tessellator.as_ref().map(|t| t.name.to_string()),
+            ]
+        })
+        .flatten()
+        .collect();
+    let info = finish_run_info(info, &run_dir)?;
+    let report = analyze(&run_dir, &info, &rows, &names)?;
+    crate::outln!(
+        "results: {} (report: {})",
+        run_dir.display(),
+        report.display()
+    );
+    Ok(())
+}
+
+/// A stability run's verdicts, metamorphic breakdown, `stability.csv`, grid and report, from
+/// its rows and images (`host stability`, and `host merge` of its shards); `names` are the
+/// plugins, in column order. Returns the report's path.
+pub(crate) fn analyze(
+    run_dir: &std::path::Path,
+    info: &crate::report::RunInfo,
+    rows: &[Row],
+    names: &[String],
+) -> Result<PathBuf> {
+    use crate::suite::stability as st;
     // Verdicts on the hard cases.
     let mut w = csv::Writer::from_path(run_dir.join("stability.csv"))?;
     w.write_record([
@@ -349,8 +402,19 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     }
     // Metamorphic checks: each variant against the same plugin's base rendering.
     let mut breakdowns = Vec::new();
-    for p in plugins.iter().filter_map(|p| p.renderer.as_ref()) {
-        let name = p.name.to_string();
+    // Renderers whose metamorphic scenes ran here (a shard may hold another's).
+    let metamorphic: Vec<String> = names
+        .iter()
+        .filter(|n| {
+            rows.iter().any(|r| {
+                &r.label.plugin == *n
+                    && r.label.width > 0
+                    && r.label.scene.starts_with("metamorphic/")
+            })
+        })
+        .cloned()
+        .collect();
+    for name in metamorphic {
         let image = |scene: &str| -> Option<crate::analyze::image::Rgba> {
             let r = rows
                 .iter()
@@ -441,16 +505,6 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         }
     }
     w.flush()?;
-    let names: Vec<String> = plugins
-        .iter()
-        .flat_map(|p| {
-            [
-                p.renderer.as_ref().map(|r| r.name.to_string()),
-                p.tessellator.as_ref().map(|t| t.name.to_string()),
-            ]
-        })
-        .flatten()
-        .collect();
     let mut t = crate::report::terminal::new_table();
     let mut header = vec!["case".to_string()];
     header.extend(names.iter().cloned());
@@ -480,27 +534,16 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
     );
     crate::outln!("{rule}");
     std::fs::create_dir_all(run_dir.join("plots"))?;
-    crate::report::suitecharts::stability_grid(
-        &run_dir.join("plots/stability.svg"),
-        &table,
-        &names,
-    )
-    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
-    let info = finish_run_info(info, &run_dir)?;
-    let report =
-        crate::report::html::Page::new(&info, &format!("vgpu-bench stability {}", info.run_id))
-            .heading("Verdicts per case")
-            .table(&t)
-            .text(&rule)
-            .plots(&run_dir)
-            .heading("Metamorphic breakdown")
-            .lines(&breakdowns)
-            .lines(&crate::report::terminal::status_counts(&rows))
-            .write(&run_dir)?;
-    crate::outln!(
-        "results: {} (report: {})",
-        run_dir.display(),
-        report.display()
-    );
-    Ok(())
+    crate::report::suitecharts::stability_grid(&run_dir.join("plots/stability.svg"), &table, names)
+        .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
+    crate::report::html::Page::new(info, &format!("vgpu-bench stability {}", info.run_id))
+        .heading("Verdicts per case")
+        .table(&t)
+        .text(&rule)
+        .plots(run_dir)
+        .heading("Metamorphic breakdown")
+        .lines(&breakdowns)
+        .lines(&crate::report::terminal::status_counts(rows))
+        .write(run_dir)
+        .map_err(Into::into)
 }
