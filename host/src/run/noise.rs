@@ -77,9 +77,17 @@ pub fn probe(worker: Option<u32>) -> Probe {
     }
 }
 
-/// What happened between two probes, and why the job is noisy if it is. `wet_ns` are the
-/// job's wet samples in order (empty for jobs without).
-pub fn judge(before: &Probe, after: &Probe, wet_ns: &[u64]) -> (Interference, Option<String>) {
+/// What happened between two probes, why the job is noisy if it is, and whether other
+/// processes kept the machine busy during it. `wet_ns` are the job's wet samples in order
+/// (empty for jobs without). `busy_before`: other processes were busy during the job just
+/// before, so a job too short for `/proc/stat`'s 10 ms ticks that shows them busy too is
+/// judged noisy (and busy).
+pub fn judge(
+    before: &Probe,
+    after: &Probe,
+    wet_ns: &[u64],
+    busy_before: bool,
+) -> (Interference, Option<String>, bool) {
     let wall = after.at.duration_since(before.at).as_nanos().max(1) as f64;
     let busy = after.busy_ns.saturating_sub(before.busy_ns) as f64;
     let ours = after.host_ns.saturating_sub(before.host_ns) as f64
@@ -97,9 +105,17 @@ pub fn judge(before: &Probe, after: &Probe, wet_ns: &[u64]) -> (Interference, Op
     };
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
-    let why = if others >= floor && i.others_cores >= OTHERS_CORES {
+    let measured = others >= floor && i.others_cores >= OTHERS_CORES;
+    let by_context = !measured && busy_before && others > 0.0 && i.others_cores >= OTHERS_CORES;
+    let why = if measured {
         Some(format!(
             "other processes used {:.0}% of a core during the job",
+            i.others_cores * 100.0
+        ))
+    } else if by_context {
+        Some(format!(
+            "other processes used about {:.0}% of a core during the job (a short job, judged \
+             with the one before it, which they kept busy too)",
             i.others_cores * 100.0
         ))
     } else if steal >= floor && i.steal_cores >= STEAL_CORES {
@@ -110,7 +126,7 @@ pub fn judge(before: &Probe, after: &Probe, wet_ns: &[u64]) -> (Interference, Op
     } else {
         drift(wet_ns)
     };
-    (i, why)
+    (i, why, measured || by_context)
 }
 
 /// A change between the first and the second half's medians of `samples` past [`DRIFT`].
@@ -141,6 +157,32 @@ pub fn drift(samples: &[u64]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn at(start: Instant, ms: u64, busy_ms: u64) -> Probe {
+        Probe {
+            at: start + std::time::Duration::from_millis(ms),
+            busy_ns: busy_ms * 1_000_000,
+            steal_ns: 0,
+            host_ns: 0,
+            worker_ns: Some(0),
+            load1: 1.0,
+        }
+    }
+
+    #[test]
+    fn a_short_job_is_noisy_only_when_the_job_before_was_busy_too() {
+        let t = Instant::now();
+        // 15 ms of other CPU in a 20 ms job: under the 20 ms floor of tick counts.
+        let (before, after) = (at(t, 0, 0), at(t, 20, 15));
+        let (_, why, busy) = judge(&before, &after, &[], false);
+        assert_eq!((why, busy), (None, false));
+        let (i, why, busy) = judge(&before, &after, &[], true);
+        assert!((i.others_cores - 0.75).abs() < 1e-9 && busy);
+        assert!(why.unwrap().contains("about 75% of a core"));
+        // A long busy job is noisy, and busy, by itself.
+        let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false);
+        assert!(why.unwrap().contains("75% of a core") && busy);
+    }
 
     #[test]
     fn a_step_in_the_frames_is_drift_and_steady_frames_are_not() {

@@ -113,6 +113,8 @@ pub struct Runner<'a> {
     sandboxes: HashMap<usize, String>,
     /// The machine before and after the last job that finished in its worker.
     noise: Option<(crate::run::noise::Probe, crate::run::noise::Probe)>,
+    /// When the last judged job ended with other processes busy.
+    busy_at: Option<Instant>,
 }
 
 impl RunOptions {
@@ -182,6 +184,7 @@ impl<'a> Runner<'a> {
             finished: false,
             sandboxes: HashMap::new(),
             noise: None,
+            busy_at: None,
             options,
         })
     }
@@ -649,8 +652,14 @@ impl<'a> Runner<'a> {
             if settled.is_none() {
                 self.note_scaling_cap(&row, &mut capped);
                 if let Some((before, after)) = self.noise.take() {
-                    let (interference, why) =
-                        crate::run::noise::judge(&before, &after, &row.frames_ns);
+                    // Other processes busy in a job that ended under a second ago.
+                    let busy_before = self
+                        .busy_at
+                        .is_some_and(|t| t.elapsed() < std::time::Duration::from_secs(1));
+                    let (interference, why, busy) =
+                        crate::run::noise::judge(&before, &after, &row.frames_ns, busy_before);
+                    // Kept busy by others (measurably, or short and busy after a busy job).
+                    self.busy_at = busy.then(Instant::now);
                     row.interference = Some(interference);
                     row.noisy = why;
                 }
