@@ -66,14 +66,18 @@ pub fn job_line(r: &Row, done: usize, total: usize) -> String {
     format!("[{done}/{total}] {what}: {status}{figure}")
 }
 
-/// The run's summary, one line per scene: the fastest renderer whose frame is right, its wet
-/// median with its interval, the most accurate renderer and its mean error, and the renderers
-/// that drew a wrong image.
+/// The run's summary, one line per scene: the fastest renderer whose frame is right by its
+/// wet median (a redraw of the prepared scene) and by its dry median (prepare + the first
+/// frame: the whole way from scene to pixels, where a retained renderer such as vello-cpu does
+/// most of its work), each with its interval, the most accurate renderer and its mean error,
+/// and the renderers that drew a wrong image.
 pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
     let mut t = table(&[
         "scene",
-        "fastest right frame",
+        "fastest right frame (wet: redraw)",
         "wet median ms (95% CI)",
+        "fastest from scene (dry: prepare + frame)",
+        "dry median ms (95% CI)",
         "most accurate",
         "mean error %",
         "wrong image",
@@ -85,12 +89,32 @@ pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
     {
         by_scene.entry(&r.label.scene).or_default().push(r);
     }
+    type Metric = fn(&Row) -> Option<&crate::analyze::Estimate>;
+    let (wet, dry): (Metric, Metric) = (|r| r.wet.as_ref(), |r| r.dry.as_ref());
     for (scene, rs) in by_scene {
         let right: Vec<&&Row> = rs.iter().filter(|r| r.wrong_image().is_none()).collect();
-        let fastest = right.iter().filter(|r| r.wet.is_some()).min_by(|a, b| {
-            let m = |r: &Row| r.wet.as_ref().map_or(f64::MAX, |w| w.median);
-            m(a).total_cmp(&m(b))
-        });
+        let fastest = |metric: Metric| {
+            right
+                .iter()
+                .filter_map(|r| metric(r).map(|e| (**r, e)))
+                .min_by(|a, b| a.1.median.total_cmp(&b.1.median))
+        };
+        let cells = |best: Option<(&Row, &crate::analyze::Estimate)>| match best {
+            Some((r, e)) => [
+                format!(
+                    "{}{}",
+                    r.label.plugin,
+                    if r.noisy.is_some() { " (noisy)" } else { "" }
+                ),
+                format!(
+                    "{:.3} ({:.3}..{:.3})",
+                    e.median / 1e6,
+                    e.median_ci_low / 1e6,
+                    e.median_ci_high / 1e6
+                ),
+            ],
+            None => ["-".into(), "-".into()],
+        };
         let accurate = rs.iter().filter(|r| r.accuracy.is_some()).min_by(|a, b| {
             let e = |r: &Row| r.accuracy.as_ref().map_or(f64::MAX, |a| a.mae);
             e(a).total_cmp(&e(b))
@@ -100,25 +124,14 @@ pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
             .filter(|r| r.wrong_image().is_some())
             .map(|r| r.label.plugin.as_str())
             .collect();
+        let [wet_who, wet_ms] = cells(fastest(wet));
+        let [dry_who, dry_ms] = cells(fastest(dry));
         t.add_row([
             scene.to_string(),
-            fastest
-                .map(|r| {
-                    let noisy = if r.noisy.is_some() { " (noisy)" } else { "" };
-                    format!("{}{noisy}", r.label.plugin)
-                })
-                .unwrap_or_else(|| "-".into()),
-            fastest
-                .and_then(|r| r.wet.as_ref())
-                .map(|w| {
-                    format!(
-                        "{:.3} ({:.3}..{:.3})",
-                        w.median / 1e6,
-                        w.median_ci_low / 1e6,
-                        w.median_ci_high / 1e6
-                    )
-                })
-                .unwrap_or_else(|| "-".into()),
+            wet_who,
+            wet_ms,
+            dry_who,
+            dry_ms,
             accurate
                 .map(|r| r.label.plugin.clone())
                 .unwrap_or_else(|| "-".into()),

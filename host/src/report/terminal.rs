@@ -149,7 +149,7 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
         if renderers.len() > 1 {
             add(
                 "Summary",
-                "per scene: the fastest renderer whose frame is right (a wrong image is never the fastest), and the most accurate",
+                "per scene: the fastest renderer whose frame is right (a wrong image is never the fastest), by redraw (wet) and from the scene (dry: prepare + frame, where a retained renderer does its work), and the most accurate",
                 scene_summary_table(&render),
             );
         }
