@@ -79,15 +79,23 @@ figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;hei
 /// The page's head, title and the run's facts: state, times, host, command, machine, host
 /// cost and the plugins.
 fn head(info: &RunInfo, title: &str) -> String {
-    let mut h = String::new();
-    let _ = write!(
-        h,
+    open(title) + &facts(info)
+}
+
+/// The page's start: its head and title.
+fn open(title: &str) -> String {
+    format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
          <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
          <title>{title}</title><style>{STYLE}</style></head><body>\n\
          <h1>{title}</h1>\n",
         title = esc(title)
-    );
+    )
+}
+
+/// The run's facts (state, times, host, command, machine, host cost) and its plugins.
+fn facts(info: &RunInfo) -> String {
+    let mut h = String::new();
     let m = &info.machine;
     h += &pairs_html(&[
         ("state", info.state.clone()),
@@ -296,7 +304,25 @@ fn plots_html(run_dir: &Path) -> String {
 
 /// Writes `report.html` into `run_dir`; returns its path.
 pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Result<PathBuf> {
-    let mut h = head(info, &format!("vgpu-bench run {}", info.run_id));
+    let mut h = open(&format!("vgpu-bench run {}", info.run_id));
+    // The answer first: the per-scene summary, then the run's facts and the details.
+    let (summary, tables): (Vec<_>, Vec<_>) = crate::report::terminal::result_tables(rows)
+        .into_iter()
+        .partition(|t| t.title == "Summary");
+    let _ = writeln!(
+        h,
+        "<p>{}, {} logical CPUs; {}</p>",
+        esc(&info.machine.cpu),
+        info.machine.logical_cpus,
+        esc(&info.state)
+    );
+    for t in &summary {
+        let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));
+        if !t.caption.is_empty() {
+            let _ = writeln!(h, "<p>{}</p>", esc(&t.caption));
+        }
+        h += &table_html(&t.table);
+    }
     h += "<p>";
     for line in crate::report::terminal::status_counts(rows) {
         let _ = write!(h, "{}<br>", esc(&line));
@@ -323,8 +349,10 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         }
         h += "</p></details>\n";
     }
+    h += "<h2>Run</h2>\n";
+    h += &facts(info);
 
-    for t in crate::report::terminal::result_tables(rows) {
+    for t in tables {
         let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));
         if !t.caption.is_empty() {
             let _ = writeln!(h, "<p>{}</p>", esc(&t.caption));

@@ -27,9 +27,16 @@ pub struct SweepPoint {
     /// Scenes that did not render (unsupported settings and failures).
     pub failed: usize,
     /// Another setting of the same knob whose frames are identical to this one's on every
-    /// scene both rendered (`msaa=2` renders as `msaa=4` on this adapter): one point.
+    /// scene both rendered, at the same speed (`msaa=2` renders as `msaa=4` on this adapter):
+    /// one point.
     pub same_as: Option<String>,
+    /// Another setting of the same knob with identical frames but its own speed (a speed
+    /// knob such as `threads`): its own point, and a note.
+    pub same_frames_as: Option<String>,
 }
+
+/// Wet-time ratio within which two settings with identical frames are one setting.
+const SAME_SPEED: f64 = 1.10;
 
 /// Aggregates the sweep rows per (renderer, setting) and marks each renderer's Pareto front.
 pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
@@ -85,6 +92,7 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                     pareto: false,
                     failed,
                     same_as: None,
+                    same_frames_as: None,
                 };
             }
             let n = ok.len() as f64;
@@ -110,6 +118,7 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                 pareto: false,
                 failed,
                 same_as: None,
+                same_frames_as: None,
             }
         })
         .collect();
@@ -139,8 +148,16 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
                 frames(&out[j].plugin, &out[j].setting),
             );
             if !a.is_empty() && a == b {
-                out[i].same_as = Some(out[j].setting.clone());
-                break;
+                let ratio = out[i].wet_ms / out[j].wet_ms;
+                let same_speed =
+                    ratio.is_finite() && (1.0 / SAME_SPEED..=SAME_SPEED).contains(&ratio);
+                if same_speed {
+                    out[i].same_as = Some(out[j].setting.clone());
+                    break;
+                }
+                if out[i].same_frames_as.is_none() {
+                    out[i].same_frames_as = Some(out[j].setting.clone());
+                }
             }
         }
     }
@@ -170,17 +187,21 @@ pub fn sweep_points(rows: &[Row]) -> Vec<SweepPoint> {
     out
 }
 
-/// One line per sweep setting that renders exactly as another of the same knob.
+/// One line per sweep setting that renders exactly as another of the same knob: at the same
+/// speed it is that setting (one point); at its own speed it only draws the same frames.
 pub fn identical_settings(points: &[SweepPoint]) -> Vec<String> {
     points
         .iter()
-        .filter_map(|p| {
-            p.same_as.as_ref().map(|other| {
-                format!(
-                    "sweep: {} {} renders as {other} on this adapter (identical frames on {} scenes): one point",
-                    p.plugin, p.setting, p.scenes
-                )
-            })
+        .filter_map(|p| match (&p.same_as, &p.same_frames_as) {
+            (Some(other), _) => Some(format!(
+                "sweep: {} {} renders as {other} on this adapter (identical frames on {} scenes, the same speed): one point",
+                p.plugin, p.setting, p.scenes
+            )),
+            (None, Some(other)) => Some(format!(
+                "sweep: {} {} draws the same frames as {other} ({} scenes) at its own speed: its own point",
+                p.plugin, p.setting, p.scenes
+            )),
+            _ => None,
         })
         .collect()
 }
@@ -268,7 +289,11 @@ pub fn write_sweep(run_dir: &Path, rows: &[Row]) -> std::io::Result<()> {
     }
     w.flush()?;
     let mut series: BTreeMap<String, Vec<(f64, f64, bool, String)>> = BTreeMap::new();
-    for p in points.iter().filter(|p| p.scenes > 0 && p.failed == 0) {
+    // A setting that renders as another is that other's point.
+    for p in points
+        .iter()
+        .filter(|p| p.scenes > 0 && p.failed == 0 && p.same_as.is_none())
+    {
         series.entry(p.plugin.clone()).or_default().push((
             p.wet_ms,
             p.error_pct,
@@ -358,6 +383,38 @@ mod tests {
         let e = read_rows(&path).unwrap_err();
         assert!(e.to_string().contains("line 3"), "{e}");
         assert_eq!(std::fs::read_to_string(&path).unwrap(), bad);
+    }
+
+    #[test]
+    fn identical_frames_are_one_point_only_at_the_same_speed() {
+        let with = |setting: &str, wet_ms: f64, hash: &str| {
+            let mut r = row(setting, "a.svg", true, wet_ms, 1.0);
+            r.frame_hash = Some(hash.into());
+            r
+        };
+        let rows = vec![
+            with("msaa=2", 10.0, "h4"),
+            with("msaa=4", 10.3, "h4"),
+            with("threads=0", 10.0, "t"),
+            with("threads=4", 4.0, "t"),
+        ];
+        let pts = sweep_points(&rows);
+        let get = |s: &str| pts.iter().find(|p| p.setting == s).unwrap();
+        // msaa=2 and msaa=4: the same frames at the same speed, one setting.
+        let merged = [get("msaa=2"), get("msaa=4")];
+        assert_eq!(merged.iter().filter(|p| p.same_as.is_some()).count(), 1);
+        // threads: the same frames, faster: a speed knob keeps its own point.
+        let t = [get("threads=0"), get("threads=4")];
+        assert!(t.iter().all(|p| p.same_as.is_none()));
+        assert_eq!(t.iter().filter(|p| p.same_frames_as.is_some()).count(), 1);
+        let lines = identical_settings(&pts);
+        assert!(lines
+            .iter()
+            .any(|l| l.contains("renders as") && l.contains("one point")));
+        assert!(
+            lines.iter().any(|l| l.contains("at its own speed")),
+            "{lines:?}"
+        );
     }
 
     #[test]

@@ -34,9 +34,10 @@ pub fn sweep_table(points: &[SweepPoint]) -> comfy_table::Table {
         };
         t.add_row([
             p.plugin.clone(),
-            match &p.same_as {
-                Some(other) => format!("{} (renders as {other})", p.setting),
-                None => p.setting.clone(),
+            match (&p.same_as, &p.same_frames_as) {
+                (Some(other), _) => format!("{} (renders as {other})", p.setting),
+                (None, Some(other)) => format!("{} (same frames as {other})", p.setting),
+                _ => p.setting.clone(),
             },
             if p.failed > 0 {
                 format!("{} ({} not run)", p.scenes, p.failed)
