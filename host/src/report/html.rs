@@ -78,10 +78,6 @@ figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;hei
 
 /// The page's head, title and the run's facts: state, times, host, command, machine, host
 /// cost and the plugins.
-fn head(info: &RunInfo, title: &str) -> String {
-    open(title) + &facts(info)
-}
-
 /// The page's start: its head and title.
 fn open(title: &str) -> String {
     format!(
@@ -157,13 +153,24 @@ fn facts(info: &RunInfo) -> String {
 /// adds; [`Page::write`] makes it `report.html`.
 pub struct Page {
     h: String,
+    /// The run's facts, written at the end: the page opens with its results.
+    facts: String,
 }
 
 impl Page {
-    /// A page titled `title` that starts with the run's facts.
+    /// A page titled `title`: one line on the machine, the sections, then the run's facts.
     pub fn new(info: &RunInfo, title: &str) -> Page {
+        let mut h = open(title);
+        let _ = writeln!(
+            h,
+            "<p>{}, {} logical CPUs; {} (the run's facts are at the end)</p>",
+            esc(&info.machine.cpu),
+            info.machine.logical_cpus,
+            esc(&info.state)
+        );
         Page {
-            h: head(info, title),
+            h,
+            facts: facts(info),
         }
     }
 
@@ -207,6 +214,8 @@ impl Page {
 
     /// Writes the page as `path`.
     pub fn write_to(&mut self, path: &Path) -> std::io::Result<()> {
+        self.h += "<h2>Run</h2>\n";
+        self.h += &std::mem::take(&mut self.facts);
         self.h += "</body></html>\n";
         std::fs::write(path, &self.h)
     }
