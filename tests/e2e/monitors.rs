@@ -201,7 +201,11 @@ fn a_monitor_plugin_that_crashes_or_hangs_costs_its_samples_and_nothing_else() {
     ] {
         let scenes = crate::support::scene_dir(
             &[],
-            &[("sleep1s@render.svg", SQUARE), ("plain.svg", SQUARE)],
+            // The second job lasts past a heartbeat period, so each job has its samples.
+            &[
+                ("sleep1s@render.svg", SQUARE),
+                ("sleep100ms@render.svg", SQUARE),
+            ],
         );
         let out = tempfile::tempdir().unwrap();
         let o = run_monitored(
