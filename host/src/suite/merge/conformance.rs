@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::{bail, Context, Result};
 
-use super::{check_covered, copy_tree, plural, safe_name, Input, MergeArgs};
+use super::{check_covered, copy_tree, plural, safe_name, write_merged_info, Input, MergeArgs};
 
 /// One machine's conformance verdicts from its shards, in plan order.
 fn conformance_outcomes(
@@ -95,23 +95,7 @@ pub(super) fn merge_conformance(
             w.serialize(o)?;
         }
         w.flush()?;
-        let mut info = runs[0].info.clone();
-        info.run_id = dir
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        info.state = "complete".into();
-        info.finished = runs.iter().filter_map(|r| r.info.finished.clone()).max();
-        if let Some(p) = &mut info.plan {
-            p.partition = "merged".into();
-            p.shard_jobs = outcomes.len();
-        }
-        info.merged = runs.iter().map(|r| r.merged()).collect();
-        info.write(&dir)?;
-        std::fs::write(
-            dir.join("plan.json"),
-            serde_json::to_string_pretty(&runs[0].plan)?,
-        )?;
+        let info = write_merged_info(&dir, runs, outcomes.len())?;
         let lines = vec![format!(
             "merged from {} run{}: {}",
             runs.len(),

@@ -336,6 +336,16 @@ fn write_machine(dir: &Path, runs: &[&Input], rows: &[Row]) -> Result<()> {
     if let Some(e) = files.error {
         bail!("cannot write {}: {e}", dir.display());
     }
+    let info = write_merged_info(dir, runs, rows.len())?;
+    crate::report::html::write_report(dir, &info, rows)
+        .with_context(|| format!("cannot write {}/report.html", dir.display()))?;
+    Ok(())
+}
+
+/// The merge's `run.json` (the first run's, with the merge's id, times, partition `merged`,
+/// `shard_jobs` and inputs; each plugin's device from whichever run knew it) and `plan.json`,
+/// written into `dir`.
+fn write_merged_info(dir: &Path, runs: &[&Input], jobs: usize) -> Result<RunInfo> {
     let mut info = runs[0].info.clone();
     info.run_id = dir
         .file_name()
@@ -350,7 +360,7 @@ fn write_machine(dir: &Path, runs: &[&Input], rows: &[Row]) -> Result<()> {
     info.finished = runs.iter().filter_map(|r| r.info.finished.clone()).max();
     if let Some(p) = &mut info.plan {
         p.partition = "merged".into();
-        p.shard_jobs = rows.len();
+        p.shard_jobs = jobs;
     }
     for p in info.plugins.iter_mut() {
         if p.device.is_empty() {
@@ -369,9 +379,7 @@ fn write_machine(dir: &Path, runs: &[&Input], rows: &[Row]) -> Result<()> {
         dir.join("plan.json"),
         serde_json::to_string_pretty(&runs[0].plan)?,
     )?;
-    crate::report::html::write_report(dir, &info, rows)
-        .with_context(|| format!("cannot write {}/report.html", dir.display()))?;
-    Ok(())
+    Ok(info)
 }
 
 fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
