@@ -160,6 +160,16 @@ fn the_report_plots_parse_and_show_each_renderer_and_tessellator() {
         .find(|s| s.contains("wet frames per job"))
         .expect("the frame-time plot");
     assert!(frames.contains("resvg / shapes.svg") && frames.contains("vello-cpu / strokes.svg"));
+    // No label sits on another, in any plot (boxes estimated from each <text>'s position,
+    // anchor and font size); the check itself finds a planted overlap.
+    for svg in &svgs {
+        let boxes = text_boxes(svg);
+        assert!(boxes.len() >= 5, "a plot with few labels: {svg:.200}");
+        let clash = overlapping(&boxes);
+        assert!(clash.is_none(), "labels overlap: {clash:?}");
+    }
+    let planted = r#"<svg><text x="10" y="10" font-size="10">label one</text><text x="20" y="12" font-size="10">label two</text></svg>"#;
+    assert!(overlapping(&text_boxes(planted)).is_some());
     // Every embedded image decodes.
     let mut images = 0;
     for part in html.split("data:image/png;base64,").skip(1) {
@@ -173,4 +183,57 @@ fn the_report_plots_parse_and_show_each_renderer_and_tessellator() {
         images += 1;
     }
     assert!(images >= 4, "{images} images");
+}
+
+/// A plot's text labels as boxes (x0, y0, x1, y1, text), rotated ones left out: width from the
+/// font size (0.55 em per character), height one em, placed by `text-anchor` and `dy` as
+/// plotters writes them.
+pub(crate) fn text_boxes(svg: &str) -> Vec<(f64, f64, f64, f64, String)> {
+    let mut out = Vec::new();
+    for part in svg.split("<text ").skip(1) {
+        let Some(end) = part.find('>') else { continue };
+        let (attrs, rest) = (&part[..end], &part[end + 1..]);
+        let text = rest[..rest.find("</text>").unwrap_or(0)].trim();
+        if text.is_empty() || attrs.contains("transform=") {
+            continue;
+        }
+        let attr = |name: &str| {
+            let key = format!("{name}=\"");
+            attrs
+                .find(&key)
+                .map(|i| &attrs[i + key.len()..])
+                .and_then(|v| v.split('"').next())
+                .map(str::to_string)
+        };
+        let num = |name: &str, or: f64| attr(name).and_then(|v| v.parse().ok()).unwrap_or(or);
+        let (x, y, size) = (num("x", 0.0), num("y", 0.0), num("font-size", 10.0));
+        let width = 0.55 * size * text.chars().count() as f64;
+        let x0 = match attr("text-anchor").as_deref() {
+            Some("middle") => x - width / 2.0,
+            Some("end") => x - width,
+            _ => x,
+        };
+        let y0 = match attr("dy").as_deref() {
+            Some("0.76em") => y,
+            Some("-0.5ex") => y - 0.75 * size,
+            Some("0.5ex") => y - 0.25 * size,
+            _ => y - 0.8 * size,
+        };
+        out.push((x0, y0, x0 + width, y0 + size, text.to_string()));
+    }
+    out
+}
+
+/// Two boxes that overlap by more than a pixel each way, if any.
+pub(crate) fn overlapping(boxes: &[(f64, f64, f64, f64, String)]) -> Option<(String, String)> {
+    for (i, a) in boxes.iter().enumerate() {
+        for b in &boxes[..i] {
+            let dx = a.2.min(b.2) - a.0.max(b.0);
+            let dy = a.3.min(b.3) - a.1.max(b.1);
+            if dx > 1.0 && dy > 1.0 {
+                return Some((a.4.clone(), b.4.clone()));
+            }
+        }
+    }
+    None
 }

@@ -63,6 +63,20 @@ fn stability_survives_every_case_and_reports_where_renderers_break() {
         stdout.contains("resvg: scale up:") && stdout.contains("resvg: scale down:"),
         "{stdout}"
     );
+    // The breakdown is plotted too: a translate and a scale series per renderer, the
+    // threshold, and the plot is in the report.
+    let svg = std::fs::read_to_string(dir.join("plots/metamorphic.svg")).unwrap();
+    for label in ["resvg translate", "resvg scale", "threshold 1%"] {
+        assert!(svg.contains(label), "{label} not in the metamorphic plot");
+    }
+    assert!(!svg.contains("lyon translate"), "lyon renders nothing");
+    for plot in ["metamorphic.svg", "stability.svg"] {
+        let text = std::fs::read_to_string(dir.join("plots").join(plot)).unwrap();
+        let clash = crate::report::overlapping(&crate::report::text_boxes(&text));
+        assert!(clash.is_none(), "{plot}: labels overlap: {clash:?}");
+    }
+    let page = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    assert!(page.contains("metamorphic breakdown: error of each"));
 }
 
 /// A logo with curves scaled by 260 in its coordinates (lyon's own kind of test) once took the

@@ -1,5 +1,5 @@
-//! The plots of the tool suites: `host stability`'s verdict grid and `host compare`'s ratio
-//! plot.
+//! The plots of the tool suites: `host stability`'s verdict grid and metamorphic breakdown,
+//! and `host compare`'s ratio plot.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -8,7 +8,7 @@ use plotters::coord::combinators::BindKeyPoints;
 use plotters::prelude::*;
 
 use crate::report::plot::log_ticks;
-use crate::report::plot::{row_label, tick_label};
+use crate::report::plot::{row_label, tick_label, PALETTE};
 
 /// The colour of a stability verdict: green stable, orange inaccurate, red failed, grey
 /// unsupported or skipped.
@@ -22,6 +22,135 @@ fn verdict_colour(v: &str) -> RGBColor {
     } else {
         RGBColor(200, 200, 200)
     }
+}
+
+/// One renderer's metamorphic steps of one kind (`translate` or `scale`): the power of ten of
+/// the offset or scale, and the mean error against the untransformed rendering (% of full
+/// scale; `None`: the variant did not render).
+pub struct MetamorphicSeries {
+    /// Renderer.
+    pub plugin: String,
+    /// `translate` or `scale`.
+    pub kind: &'static str,
+    /// (power of ten, mean error %).
+    pub steps: Vec<(i32, Option<f64>)>,
+}
+
+/// Writes `plots/metamorphic.svg`: per renderer, the mean error of each translated (10^k) and
+/// scaled (10^k) variant against its own untransformed rendering, log error axis, the
+/// verdict's threshold dashed; an error of 0 sits on the floor, a variant that did not render
+/// is a cross at the top.
+pub fn metamorphic_chart(
+    path: &Path,
+    series: &[MetamorphicSeries],
+    threshold_pct: f64,
+) -> Result<(), String> {
+    if series.is_empty() {
+        return Ok(());
+    }
+    let (floor, top) = (1e-4, 100.0);
+    let lo = series
+        .iter()
+        .flat_map(|s| s.steps.iter().map(|p| p.0))
+        .min()
+        .unwrap_or(0);
+    let hi = series
+        .iter()
+        .flat_map(|s| s.steps.iter().map(|p| p.0))
+        .max()
+        .unwrap_or(1);
+    let plugins: Vec<&str> = {
+        let mut v: Vec<&str> = series.iter().map(|s| s.plugin.as_str()).collect();
+        v.dedup();
+        v
+    };
+    let root = SVGBackend::new(path, (1000, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| e.to_string())?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "metamorphic breakdown: error of each translated or scaled variant vs the untransformed rendering",
+            ("sans-serif", 14),
+        )
+        .margin(12)
+        .x_label_area_size(36)
+        .y_label_area_size(60)
+        .build_cartesian_2d(
+            (lo as f64 - 0.5)..(hi as f64 + 0.5),
+            (floor..top).log_scale().with_key_points(log_ticks(floor, top)),
+        )
+        .map_err(|e| e.to_string())?;
+    chart
+        .configure_mesh()
+        .x_labels((hi - lo + 1) as usize)
+        .x_label_formatter(&|x| format!("1e{}", x.round() as i32))
+        .y_label_formatter(&tick_label)
+        .x_desc("translation d, or scale factor (solid: translate, dashed: scale)")
+        .y_desc("mean error % (0 on the floor)")
+        .label_style(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    chart
+        .draw_series(DashedLineSeries::new(
+            [
+                (lo as f64 - 0.5, threshold_pct),
+                (hi as f64 + 0.5, threshold_pct),
+            ],
+            6,
+            4,
+            RGBColor(120, 120, 120).stroke_width(1),
+        ))
+        .map_err(|e| e.to_string())?
+        .label(format!("threshold {threshold_pct}%"))
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], RGBColor(120, 120, 120)));
+    for s in series {
+        let c = PALETTE[plugins.iter().position(|p| *p == s.plugin).unwrap_or(0) % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = s
+            .steps
+            .iter()
+            .filter_map(|(k, e)| e.map(|e| (*k as f64, e.clamp(floor, top))))
+            .collect();
+        let label = format!("{} {}", s.plugin, s.kind);
+        if s.kind == "scale" {
+            chart
+                .draw_series(DashedLineSeries::new(pts.clone(), 5, 3, c.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 4, c.filled())))
+                .map_err(|e| e.to_string())?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(pts.clone(), c.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label)
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 16, y)], c.stroke_width(2))
+                });
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, c.filled())))
+                .map_err(|e| e.to_string())?;
+        }
+        chart
+            .draw_series(
+                s.steps
+                    .iter()
+                    .filter(|(_, e)| e.is_none())
+                    .map(|(k, _)| Cross::new((*k as f64, top * 0.8), 5, c.stroke_width(2))),
+            )
+            .map_err(|e| e.to_string())?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 11))
+        .draw()
+        .map_err(|e| e.to_string())?;
+    root.present().map_err(|e| e.to_string())
 }
 
 /// Writes `plots/stability.svg`: a case × plugin grid, each cell coloured by its verdict

@@ -402,6 +402,7 @@ pub(crate) fn analyze(
     }
     // Metamorphic checks: each variant against the same plugin's base rendering.
     let mut breakdowns = Vec::new();
+    let mut offsets: Vec<crate::report::suitecharts::MetamorphicSeries> = Vec::new();
     // Renderers whose metamorphic scenes ran here (a shard may hold another's).
     let metamorphic: Vec<String> = names
         .iter()
@@ -470,6 +471,32 @@ pub(crate) fn analyze(
                 })
                 .collect(),
         );
+        // The plot's steps: powers of ten in the order the steps were taken.
+        let pct = |d: &Option<crate::analyze::image::ImageDiff>| {
+            d.as_ref().map(|d| d.mae_fraction() * 100.0)
+        };
+        offsets.push(crate::report::suitecharts::MetamorphicSeries {
+            plugin: name.clone(),
+            kind: "translate",
+            steps: st::TRANSLATIONS
+                .iter()
+                .zip(&translate)
+                .map(|(k, (_, d))| (*k, pct(d)))
+                .collect(),
+        });
+        let scales_down = st::SCALES.iter().rev().filter(|k| **k < 0);
+        let scales_up = st::SCALES.iter().filter(|k| **k > 0);
+        let mut scale: Vec<(i32, Option<f64>)> = scales_down
+            .zip(&down)
+            .chain(scales_up.zip(&up))
+            .map(|(k, (_, d))| (*k, pct(d)))
+            .collect();
+        scale.sort_by_key(|p| p.0);
+        offsets.push(crate::report::suitecharts::MetamorphicSeries {
+            plugin: name.clone(),
+            kind: "scale",
+            steps: scale,
+        });
         for (kind, s) in [
             ("translate", &translate),
             ("scale up", &up),
@@ -534,6 +561,12 @@ pub(crate) fn analyze(
     );
     crate::outln!("{rule}");
     std::fs::create_dir_all(run_dir.join("plots"))?;
+    crate::report::suitecharts::metamorphic_chart(
+        &run_dir.join("plots/metamorphic.svg"),
+        &offsets,
+        st::META_MAE * 100.0,
+    )
+    .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     crate::report::suitecharts::stability_grid(&run_dir.join("plots/stability.svg"), &table, names)
         .map_err(|e| anyhow::anyhow!("plot: {e}"))?;
     crate::report::html::Page::new(info, &format!("vgpu-bench stability {}", info.run_id))
