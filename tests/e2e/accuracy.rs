@@ -111,7 +111,12 @@ fn conformance_resvg_through_the_host_equals_resvg_direct() {
         "{strict} of {}",
         recs.len()
     );
-    assert!(dir.join("plots/conformance.svg").is_file());
+    let chart = std::fs::read_to_string(dir.join("plots/conformance.svg")).unwrap();
+    let clash = crate::report::overlapping(&crate::report::text_boxes(&chart));
+    assert!(
+        clash.is_none(),
+        "conformance chart labels overlap: {clash:?}"
+    );
 }
 
 #[test]

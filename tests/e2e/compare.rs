@@ -137,6 +137,8 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
         &usvg::Options::default(),
     )
     .expect("valid SVG");
+    let clash = crate::report::overlapping(&crate::report::text_boxes(svg));
+    assert!(clash.is_none(), "compare plot labels overlap: {clash:?}");
     assert!(
         svg.contains("resvg / shapes.svg [anti_alias=on] (wet)"),
         "{svg:.300}"
