@@ -36,13 +36,13 @@ fn every_run_writes_a_self_contained_report() {
         "{stdout}"
     );
     let html = std::fs::read_to_string(&path).unwrap();
-    // Self-contained: nothing loaded from elsewhere, no scripts.
+    // Self-contained: nothing loaded from elsewhere, no scripts (links within the page only).
     assert!(!html.contains("<script"));
     for attr in ["src=\"", "href=\""] {
         for (i, _) in html.match_indices(attr) {
             let value = &html[i + attr.len()..];
             assert!(
-                value.starts_with("data:"),
+                value.starts_with("data:") || (attr == "href=\"" && value.starts_with('#')),
                 "external {attr}{}",
                 &value[..40.min(value.len())]
             );
@@ -54,6 +54,12 @@ fn every_run_writes_a_self_contained_report() {
     assert!(html.contains("<td>shapes.svg</td>"));
     // The broken scene is listed as not measured, with its status.
     assert!(html.contains("Not measured"));
+    // The renderer's counts link to the rows behind them.
+    assert!(
+        html.contains(r##"<a href="#not-measured">not measured</a>"##),
+        "counts not linked"
+    );
+    assert!(html.contains(r#"<h2 id="not-measured">"#));
     assert!(html.contains("<td>broken.svg</td>"));
     // The images are embedded PNGs.
     let start = html

@@ -333,8 +333,23 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         h += &table_html(&t.table);
     }
     h += "<p>";
+    // Each renderer's counts, linked to the rows behind them: the jobs not measured, and the
+    // rows measured under interference or timing a wrong image.
+    let qualified_plugins: std::collections::BTreeSet<&str> = rows
+        .iter()
+        .filter(|r| r.noisy.is_some() || r.wrong_image().is_some())
+        .map(|r| r.label.plugin.as_str())
+        .collect();
     for line in crate::report::terminal::status_counts(rows) {
-        let _ = write!(h, "{}<br>", esc(&line));
+        let plugin = line.split(':').next().unwrap_or("");
+        let mut links = String::new();
+        if line.split(", ").any(|part| !part.ends_with(" ok")) {
+            links += " <a href=\"#not-measured\">not measured</a>";
+        }
+        if qualified_plugins.contains(plugin) {
+            links += " <a href=\"#qualified\">noisy or wrong image</a>";
+        }
+        let _ = write!(h, "{}{links}<br>", esc(&line));
     }
     h += "</p>\n";
     let identical =
@@ -350,7 +365,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
     if !qualified.is_empty() {
         let _ = write!(
             h,
-            "<h2>Qualified numbers</h2>\n<details><summary>{} rows measured under interference or timing a wrong image</summary>\n<p>",
+            "<h2 id=\"qualified\">Qualified numbers</h2>\n<details><summary>{} rows measured under interference or timing a wrong image</summary>\n<p>",
             qualified.len()
         );
         for line in qualified {
@@ -378,7 +393,7 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
         let kinds: Vec<String> = kinds.iter().map(|(k, n)| format!("{n} {k}")).collect();
         let _ = write!(
             h,
-            "<h2>Not measured</h2>\n<details><summary>{} jobs: {}</summary>\n\
+            "<h2 id=\"not-measured\">Not measured</h2>\n<details><summary>{} jobs: {}</summary>\n\
              <table><tr><th>plugin</th><th>scene</th><th>suite</th><th>status</th></tr>\n",
             failed.len(),
             esc(&kinds.join(", "))
