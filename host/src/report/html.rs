@@ -74,7 +74,8 @@ background:linear-gradient(90deg,#fff,#ffeda0 25%,#feb24c 50%,#f03b20 75%,#80002
 figure img{max-width:100%;border:1px solid #ddd;background:\
 repeating-conic-gradient(#eee 0 25%,#fff 0 50%) 0 0/16px 16px}\
 figcaption{font-size:12px;color:#555;max-width:32em}.plot svg{max-width:100%;height:auto}\
-.bad{color:#a00}";
+.bad{color:#a00}table{display:block;max-width:100%;overflow-x:auto}\
+@media (max-width:700px){body{margin:.6em}figure.out img{width:100%}}";
 
 /// The page's head, title and the run's facts: state, times, host, command, machine, host
 /// cost and the plugins.
