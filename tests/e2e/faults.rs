@@ -25,8 +25,8 @@ const MATRIX: &[(&str, &str)] = &[
     ("segfault@read_pixels", "crashed: SIGSEGV"),
     ("abort@render", "aborted"),
     ("exit@init", "exited 3"),
-    ("loop@render", "timed out after 2 s"),
-    ("sleep@prepare", "timed out after 2 s"),
+    ("loop@render", "timed out after 4 s"),
+    ("sleep@prepare", "timed out after 4 s"),
     ("alloc@prepare", "out of memory"),
     ("wrong_size@read_pixels", "invalid output: pixel buffer is"),
     (
@@ -57,10 +57,11 @@ fn run_args<'a>(scenes: &'a Path, out: &'a Path, plugins: &[&'a str]) -> Vec<&'a
     args.extend([
         "--assets",
         scenes.to_str().unwrap(),
+        // 4 s and 200M: a loaded 2-core CI machine once took over 2 s to fault in 300 MB.
         "--timeout",
-        "2",
+        "4",
         "--memory-limit",
-        "300M",
+        "200M",
         "--frames",
         "5",
         "--dry",
