@@ -366,7 +366,7 @@ pub fn run(plugin_args: &PluginArgs, args: &EffectsArgs) -> Result<()> {
         }
     }
     let options = serde_json::json!({ "rounds": args.rounds, "frames": args.frames, "size": args.size, "shapes": args.shapes });
-    let (jobs, plan_file, record) = crate::suite::partition::plan_tool(
+    let (jobs, plan_file, record) = crate::suite::partition::shard_plan(
         serde_json::json!({ "suite": "effects", "options": options }),
         &renderers,
         &scenes,

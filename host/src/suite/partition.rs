@@ -246,9 +246,9 @@ pub fn plan_fingerprint(
     Ok(fingerprint(&names, &files, &options, jobs))
 }
 
-/// A tool's plan (`host stability`, `host effects`): the jobs of shard `p` (all without
+/// A plan (`host run`, `host stability`, `host effects`): the jobs of shard `p` (all without
 /// one), `plan.json`'s content and `run.json`'s record. The caller writes both files.
-pub(crate) fn plan_tool(
+pub(crate) fn shard_plan(
     options: serde_json::Value,
     plugins: &[crate::load::LoadedPlugin],
     scenes: &[crate::run::plan::SceneEntry],

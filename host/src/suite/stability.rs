@@ -278,7 +278,7 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         }
     }
     // The plan: the cases by name and content, not where they lie.
-    let (jobs, plan_file, record) = crate::suite::partition::plan_tool(
+    let (jobs, plan_file, record) = crate::suite::partition::shard_plan(
         serde_json::json!({ "suite": "stability", "size": args.size }),
         &plugins,
         &scenes,

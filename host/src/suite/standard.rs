@@ -436,31 +436,14 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
             jobs.extend(more);
         }
     }
-    let plugin_list = plugins.clone();
-    let renderers = plugin_list;
-    let plan_file = crate::suite::partition::PlanFile {
-        fingerprint: crate::suite::partition::plan_fingerprint(
-            serde_json::to_value(args)?,
-            &renderers,
-            &scenes,
-            &jobs,
-        )?,
-        jobs: jobs
-            .iter()
-            .map(|j| crate::suite::partition::PlannedJob {
-                job: j.label.job.0,
-                key: crate::suite::partition::job_key(j),
-            })
-            .collect(),
-    };
-    let plan_jobs = jobs.len();
-    if let Some(p) = args.partition {
-        jobs = crate::suite::partition::select(jobs, p);
-        crate::noteln!(
-            "host: partition {p}: {} of the plan's {plan_jobs} jobs",
-            jobs.len()
-        );
-    }
+    let renderers = plugins.clone();
+    let (jobs, plan_file, plan_record) = crate::suite::partition::shard_plan(
+        serde_json::to_value(args)?,
+        &renderers,
+        &scenes,
+        jobs,
+        args.partition,
+    )?;
     let mut machine = MachineInfo::collect();
     if let Some(name) = &args.machine {
         machine.name = name.clone();
@@ -503,14 +486,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default();
             let mut info = args.new_run_info(run_id, machine, &renderers, &scenes)?;
-            info.plan = Some(crate::report::PlanRecord {
-                fingerprint: plan_file.fingerprint.clone(),
-                jobs: plan_jobs,
-                partition: args
-                    .partition
-                    .map_or_else(|| "1/1".to_string(), |p| p.to_string()),
-                shard_jobs: jobs.len(),
-            });
+            info.plan = Some(plan_record);
             std::fs::write(
                 run_dir.join("plan.json"),
                 serde_json::to_string_pretty(&plan_file)?,
