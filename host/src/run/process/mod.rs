@@ -431,23 +431,37 @@ pub fn sweep_orphans() {
 }
 
 /// Watches a job for a fork bomb: the system's task count is cheap to read; the group is
-/// counted only when that count has grown.
+/// counted when that count has grown by [`TASK_SLACK`] over its lowest point in the job, and
+/// at least every [`COUNT_EVERY`] whatever it does (other work finishing on a loaded machine
+/// can hide a bomb's growth in the system's count).
 pub struct ForkWatch {
     baseline: u64,
+    counted: Instant,
 }
+
+/// The longest a job runs between two counts of its group.
+const COUNT_EVERY: Duration = Duration::from_millis(500);
 
 impl ForkWatch {
     /// Starts watching (at the start of a job).
     pub fn new() -> ForkWatch {
         ForkWatch {
             baseline: system_tasks().unwrap_or(0),
+            counted: Instant::now(),
         }
+    }
+
+    /// Whether to count the group now, with `now` tasks on the system and `since` the last
+    /// count; lowers the baseline to `now` when the system has fewer.
+    fn should_count(&mut self, now: u64, since: Duration) -> bool {
+        self.baseline = self.baseline.min(now);
+        now >= self.baseline + TASK_SLACK || since >= COUNT_EVERY
     }
 
     /// The number of processes in the group when it is over [`MAX_PROCESSES`].
     pub fn over_limit(&mut self, group: &Group) -> Option<usize> {
         let now = system_tasks()?;
-        if now < self.baseline + TASK_SLACK {
+        if !self.should_count(now, self.counted.elapsed()) {
             return None;
         }
         let count = group.strays().len() + 1;
@@ -455,6 +469,7 @@ impl ForkWatch {
             return Some(count);
         }
         self.baseline = now;
+        self.counted = Instant::now();
         None
     }
 }
@@ -582,5 +597,21 @@ mod tests {
     #[test]
     fn the_system_task_count_reads() {
         assert!(system_tasks().unwrap() > 0);
+    }
+
+    #[test]
+    fn a_fork_bomb_is_counted_when_other_work_finishing_hides_its_growth() {
+        let mut w = ForkWatch {
+            baseline: 1000,
+            counted: Instant::now(),
+        };
+        let soon = Duration::from_millis(10);
+        assert!(!w.should_count(1000 + TASK_SLACK - 1, soon));
+        // 400 tasks of other tests end, then the bomb adds 512: 1112 is under the job's
+        // first count plus the slack, not under its lowest.
+        assert!(!w.should_count(600, soon));
+        assert!(w.should_count(1112, soon));
+        // However quiet the system, the group is counted every COUNT_EVERY.
+        assert!(w.should_count(600, COUNT_EVERY));
     }
 }
