@@ -87,7 +87,7 @@ pub fn load_scenes_parallel(
     crate::analyze::par_map(files, |(name, path)| load_one(name, path, &fontdb, options))
 }
 
-fn load_one(
+pub(crate) fn load_one(
     name: &str,
     path: &Path,
     fontdb: &std::sync::Arc<usvg::fontdb::Database>,

@@ -65,28 +65,38 @@ pub(crate) fn generated_scenes(
             todo.push((kind, drawn, layout));
         }
     }
-    // Writing the files times nothing: on every core.
-    let written = crate::analyze::par_map(&todo, |&(kind, drawn, layout)| {
+    // Writing and parsing the files times nothing: on every core, each file parsed as soon as
+    // it is written, the largest first so that no core is left with one at the end. (A
+    // generated scene's parse and lowering times are thus measured beside one other parse;
+    // the scaling suite times the tessellator's call, not these.)
+    let mut order: Vec<usize> = (0..todo.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(todo[i].1));
+    let options = scene_args.options();
+    let fontdb = crate::scene::font_database(&options);
+    let done = crate::analyze::par_map(&order, |&i| {
+        let (kind, drawn, layout) = todo[i];
         let label = plan::primitive_label(kind, layout);
         let path = dir.join(format!("{label}-{drawn}.svg"));
-        let options = GenerateOptions {
+        let generate = GenerateOptions {
             layout,
             ..GenerateOptions::new(kind, drawn, seed)
         };
-        std::fs::write(&path, generate::generate(&options))
+        std::fs::write(&path, generate::generate(&generate))
             .with_context(|| format!("cannot write {}", path.display()))?;
         let name = format!(
             "{}/{label}-{drawn}.svg",
             dir.file_name().unwrap_or_default().to_string_lossy(),
         );
-        Ok((name, path))
+        anyhow::Ok((i, plan::load_one(&name, &path, &fontdb, &options)))
     });
-    let files = written.into_iter().collect::<Result<Vec<_>>>()?;
+    let mut loaded: Vec<Option<plan::SceneEntry>> = (0..todo.len()).map(|_| None).collect();
+    for d in done {
+        let (i, entry) = d?;
+        loaded[i] = Some(entry);
+    }
+    let mut loaded: Vec<plan::SceneEntry> = loaded.into_iter().flatten().collect();
     let meta = todo;
     let first = scenes.len();
-    // Parsed on every core too: a generated scene's parse and lowering times are measured
-    // beside one other parse (the scaling suite times the tessellator's call, not these).
-    let mut loaded = plan::load_scenes_parallel(&files, &scene_args.options());
     for (entry, m) in loaded.iter_mut().zip(meta) {
         entry.generated = Some(m);
     }
