@@ -297,6 +297,74 @@ fn a_gpu_renderer_on_a_software_adapter_has_its_sweep_skipped_unless_asked() {
     );
 }
 
+#[test]
+fn a_gpu_renderer_on_a_software_adapter_samples_a_quarter_budget_and_no_dry_after_a_slow_cold_frame(
+) {
+    let scenes = scene_dir(&[], &[("star.svg", EVENODD.as_bytes())]);
+    let out = tempfile::tempdir().unwrap();
+    // A 40 ms job budget: 10 ms on a software adapter, under any cold frame of llvmpipe.
+    host(
+        &[
+            "run",
+            "--plugin",
+            "wgpu-tess",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            scenes.path().to_str().unwrap(),
+            "--job-budget",
+            "0.04",
+            "--size",
+            "64",
+            "--no-host-cost",
+            "--out",
+            out.path().to_str().unwrap(),
+            "--name",
+            "quarter",
+        ],
+        None,
+    )
+    .ok();
+    let rows = rows_of(&out.path().join("quarter"));
+    let gpu = row(&rows, "wgpu-tess", "star.svg");
+    let software = gpu["device"]["device_type"] == "Cpu"
+        || gpu["device"]["adapter"]
+            .as_str()
+            .is_some_and(|a| a.contains("llvmpipe"));
+    if !gpu["status"].as_str().unwrap().starts_with("ok") || !software {
+        eprintln!(
+            "skipped: wgpu-tess is not on a software adapter here ({})",
+            gpu["device"]
+        );
+        return;
+    }
+    let cold_ms = gpu["cold_render_ns"].as_f64().unwrap() / 1e6;
+    assert_eq!(gpu["sampling"]["budget_ms"], 10, "{}", gpu["sampling"]);
+    if cold_ms > 10.0 {
+        assert_eq!(
+            gpu["sampling"]["dry"], "skipped (slow on a software adapter)",
+            "{}",
+            gpu["sampling"]
+        );
+        assert!(gpu["dry_ns"].is_null(), "{}", gpu["dry_ns"]);
+    }
+    assert!(
+        gpu["wet_ns"]["n"].as_u64().unwrap() >= 3,
+        "{}",
+        gpu["wet_ns"]
+    );
+    // A CPU renderer beside it keeps the whole budget and its dry samples.
+    let cpu = row(&rows, "resvg", "star.svg");
+    assert_eq!(cpu["sampling"]["budget_ms"], 40, "{}", cpu["sampling"]);
+    assert!(
+        cpu["dry_ns"]["n"].as_u64().unwrap() >= 3,
+        "{}",
+        cpu["dry_ns"]
+    );
+}
+
 fn rows_of(dir: &Path) -> Vec<serde_json::Value> {
     rows(dir)
 }

@@ -254,7 +254,7 @@ pub fn render_job(
         .as_ref()
         .map(|i| i.name.to_string())
         .unwrap_or_else(|| "renderer".into());
-    // A GPU renderer on a software adapter times llvmpipe, not itself: half the budget.
+    // A GPU renderer on a software adapter times llvmpipe, not itself: a quarter of the budget.
     let on_software = info
         .as_ref()
         .is_some_and(|i| i.kind == vgpu_plugin_api::RendererKind::GPU)
@@ -284,7 +284,7 @@ pub fn render_job(
 
     let mut n = job.samples;
     if on_software && n.target_ci > 0.0 {
-        n.budget_ms /= 2;
+        n.budget_ms /= SOFTWARE_BUDGET_SHARE;
     }
     // The job's sampling budget, counted from the end of the cold frame.
     let started = Instant::now();
@@ -298,12 +298,24 @@ pub fn render_job(
     // renderer whose cold frame alone took a tenth of the budget (seconds per frame on a
     // software adapter); the row then says `capped (time)`.
     let slow = n.budget_ms > 0 && cold_render_ns / 1_000_000 > n.budget_ms / 10;
-    let (min_dry, min_wet) = if slow { (1, 3) } else { (3, 5) };
+    // A GPU renderer on a software adapter whose cold frame alone took its whole budget takes
+    // no dry samples: its cold pair was one, pipelines included, and each more costs as much
+    // as a wet frame of llvmpipe.
+    let no_dry = on_software && n.target_ci > 0.0 && cold_render_ns / 1_000_000 > n.budget_ms;
+    let (min_dry, min_wet) = match (slow, no_dry) {
+        (_, true) => (0, 3),
+        (true, false) => (1, 3),
+        _ => (3, 5),
+    };
     let mut dry_end = Stop::Count;
     // Sub-millisecond dry samples are batched as wet frames are: k (prepare + frame) pairs per
     // sample, k from the cold pair (never faster than a warm one, so k errs small).
     let dry_batch = batch_for(&[cold_prepare_ns + cold_render_ns]);
     for i in 0..n.dry {
+        if no_dry {
+            dry_end = Stop::Software;
+            break;
+        }
         if let Some(end) = should_stop(&dry_ns, min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;
@@ -341,7 +353,7 @@ pub fn render_job(
     // adapter compiles and caches for a while): at most 30 frames or a quarter of the budget.
     // A slow renderer's cold and dry frames were its warm-up: at a tenth of the budget per
     // frame, more would leave no time for the wet samples.
-    let warmup = if slow && !dry_ns.is_empty() {
+    let warmup = if slow && (no_dry || !dry_ns.is_empty()) {
         0
     } else {
         n.warmup
@@ -457,6 +469,10 @@ fn stationary(warm_ns: &[u64]) -> bool {
     prev > 0.0 && (last / prev - 1.0).abs() <= 0.10
 }
 
+/// A GPU renderer on a software adapter samples for this share of the job budget: it times
+/// llvmpipe, not itself.
+const SOFTWARE_BUDGET_SHARE: u64 = 4;
+
 /// A wet sample lasts at least this long (frames are batched to reach it).
 const BATCH_NS: u64 = 2_000_000;
 
@@ -487,6 +503,8 @@ enum Stop {
     Count,
     /// Fixed counts: exactly the samples asked for.
     Fixed,
+    /// None taken: a GPU renderer on a software adapter whose cold frame took the whole budget.
+    Software,
 }
 
 impl std::fmt::Display for Stop {
@@ -496,6 +514,7 @@ impl std::fmt::Display for Stop {
             Stop::Time => "capped (time)",
             Stop::Count => "capped (count)",
             Stop::Fixed => "fixed",
+            Stop::Software => "skipped (slow on a software adapter)",
         })
     }
 }
