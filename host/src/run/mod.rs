@@ -5,6 +5,7 @@
 pub mod plan;
 pub mod protocol;
 pub mod process;
+pub mod sampling;
 pub mod sandbox;
 pub mod noise;
 pub mod monitor;
