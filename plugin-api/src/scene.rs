@@ -599,6 +599,7 @@ pub struct Scene {
     pub features: Features,
     /// The SVG source (decompressed when the file was `.svgz`), for renderers that parse SVG
     /// themselves.
+    #[serde(with = "svg_bytes")]
     pub svg: RVec<u8>,
     /// The SVG's file name (for messages).
     pub file_name: RString,
@@ -707,5 +708,41 @@ mod generic_family_tests {
             ],
             "serif is installed and kept"
         );
+    }
+}
+
+/// [`Scene::svg`] as one byte string rather than a sequence of numbers: megabytes of SVG
+/// (de)serialize in one copy, not one call per byte. (bincode writes both alike, so the files
+/// are the same.)
+mod svg_bytes {
+    use abi_stable::std_types::RVec;
+    use serde::{de, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &RVec<u8>, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_bytes(v.as_slice())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<RVec<u8>, D::Error> {
+        struct Bytes;
+        impl<'de> de::Visitor<'de> for Bytes {
+            type Value = RVec<u8>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("the SVG's bytes")
+            }
+            fn visit_bytes<E: de::Error>(self, v: &[u8]) -> Result<RVec<u8>, E> {
+                Ok(v.to_vec().into())
+            }
+            fn visit_byte_buf<E: de::Error>(self, v: Vec<u8>) -> Result<RVec<u8>, E> {
+                Ok(v.into())
+            }
+            fn visit_seq<A: de::SeqAccess<'de>>(self, mut seq: A) -> Result<RVec<u8>, A::Error> {
+                let mut out = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(1 << 24));
+                while let Some(b) = seq.next_element()? {
+                    out.push(b);
+                }
+                Ok(out.into())
+            }
+        }
+        d.deserialize_byte_buf(Bytes)
     }
 }
