@@ -228,3 +228,53 @@ fn a_folder_that_is_not_a_run_is_one_clear_line() {
     assert_eq!(r.code(), Some(1));
     assert!(r.stderr().contains("run.json"), "{}", r.stderr());
 }
+
+#[test]
+fn a_pair_measured_on_a_machine_of_other_speed_is_not_judged() {
+    let out = tempfile::tempdir().unwrap();
+    let measured = baseline(&out.path().join("m"));
+    // Steady frames, no interference flagged, and the machine's probes as given.
+    let with_probes = |from: &Path, to: &str, slower: f64, compute_ns: f64| {
+        edited(from, &out.path().join(to), move |_, row| {
+            let steady: Vec<u64> = (0..20)
+                .map(|i| ((1_000_000 + (i % 5) * 2_000) as f64 * slower) as u64)
+                .collect();
+            row["frames_ns"] = serde_json::json!(steady);
+            row["wet_ns"]["median"] = serde_json::json!(1_004_000.0 * slower);
+            row["dry_ns"] = serde_json::Value::Null;
+            row["noisy"] = serde_json::Value::Null;
+            row["interference"] = serde_json::json!({
+                "load_before": 0.0, "load_after": 0.0, "others_cores": 0.0,
+                "steal_cores": 0.0, "memory_ns": 120.0, "compute_ns": compute_ns,
+            });
+        })
+    };
+    let old = with_probes(&measured, "old", 1.0, 223_000.0);
+    // 40% slower frames, on a machine whose burst of arithmetic took 1.4x as long.
+    let slow_machine = with_probes(&measured, "slow-machine", 1.4, 312_000.0);
+    let r = host(
+        &[
+            "compare",
+            old.to_str().unwrap(),
+            slow_machine.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(
+        r.stdout()
+            .contains("0 slower, 0 faster, 0 unchanged, 2 noisy"),
+        "{}",
+        r.stdout()
+    );
+    // The same frames on a machine of the same speed are slower.
+    let same_machine = with_probes(&measured, "same-machine", 1.4, 224_000.0);
+    let r = host(
+        &[
+            "compare",
+            old.to_str().unwrap(),
+            same_machine.to_str().unwrap(),
+        ],
+        None,
+    );
+    assert!(r.stdout().contains("2 slower, 0 faster"), "{}", r.stdout());
+}

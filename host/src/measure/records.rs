@@ -37,4 +37,18 @@ pub struct Interference {
     pub others_cores: f64,
     /// CPU time stolen by the hypervisor during the job, in cores.
     pub steal_cores: f64,
+    /// The machine's memory latency around the job (the faster of a probe just before and
+    /// one just after) over the run's median: above 1 the machine was slower than usual.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_latency_ratio: Option<f64>,
+    /// The same for a fixed burst of arithmetic (a neighbour on the core's other hyperthread).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compute_time_ratio: Option<f64>,
+    /// The machine's memory latency around the job, ns per load (the faster probe).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub memory_ns: Option<f64>,
+    /// The fixed burst of arithmetic around the job, ns (the faster probe): two runs' rows
+    /// whose bursts differ ran on machines of different speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compute_ns: Option<f64>,
 }

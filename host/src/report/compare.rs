@@ -133,7 +133,9 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
             .bytes()
             .fold(0x5EED_u64, |h, b| h.rotate_left(5) ^ b as u64);
         // A row measured under interference says nothing about the plugin: not judged.
-        let noisy = !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some());
+        // So is a pair measured on a machine of different speed (its probes say so).
+        let noisy = !th.judge_noisy
+            && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n).is_some());
         let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
@@ -288,7 +290,10 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
     let count = |v: Verdict| c.timings.iter().filter(|t| t.verdict == v).count();
     let mut unjudged = String::new();
     for (v, what) in [
-        (Verdict::Noisy, "noisy (measured under interference)"),
+        (
+            Verdict::Noisy,
+            "noisy (measured under interference, or on a machine of other speed)",
+        ),
         (Verdict::WrongImage, "timing a wrong image"),
     ] {
         if count(v) > 0 {
@@ -310,6 +315,27 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         c.only_new.len(),
     );
     out
+}
+
+/// Two runs' probes of the machine around a job differ by more than these shares (memory
+/// latency, which jitters by about 10% from one probe to the next; a burst of arithmetic,
+/// steady to 1-2%): the machine ran at a different speed for the two (a virtual machine's
+/// neighbours), so the pair says nothing about the plugin.
+pub const MACHINE_DIFFERS: (f64, f64) = (0.25, 0.10);
+
+/// How much faster or slower the machine ran the new row's job than the old one's, when its
+/// speed probes differ by over [`MACHINE_DIFFERS`]: the ratio new over old that does.
+pub fn machine_differs(o: &Row, n: &Row) -> Option<f64> {
+    let (a, b) = (o.interference.as_ref()?, n.interference.as_ref()?);
+    [
+        (a.compute_ns, b.compute_ns, MACHINE_DIFFERS.1),
+        (a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0),
+    ]
+    .into_iter()
+    .filter_map(|(x, y, share)| {
+        Some(y? / x?).filter(|r| r.is_finite() && *r > 0.0 && r.ln().abs() > (1.0 + share).ln())
+    })
+    .next()
 }
 
 /// How an accuracy change is called: `less accurate` past the threshold, `more accurate`

@@ -227,10 +227,13 @@ pub fn write_counters_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     w.flush()
 }
 
-/// The scaling points of the rows (ok scaling rows with a count and a time).
+/// The scaling points of the rows that the fits use: ok scaling rows with a count and a time,
+/// not measured under interference (a point timed while the machine was slow would bend the
+/// line; `scaling.csv` keeps it, with its `noisy` reason).
 pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
     rows.iter()
         .filter(|r| r.label.suite == crate::measure::Suite::Scaling && r.is_ok())
+        .filter(|r| r.noisy.is_none())
         .filter_map(|r| {
             Some(ScalingPoint {
                 plugin: r.label.plugin.clone(),
@@ -437,4 +440,54 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         ])?;
     }
     w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyze::estimate;
+    use crate::measure::{JobLabel, Status};
+    use crate::run::protocol::JobId;
+
+    fn point(n: usize, ms: f64, noisy: bool) -> Row {
+        let label = JobLabel {
+            job: JobId(n as u64),
+            plugin: "lyon".into(),
+            plugin_version: "1".into(),
+            plugin_path: Default::default(),
+            scene: format!("scaling/triangle-{n}.svg"),
+            scene_path: Default::default(),
+            knobs: Default::default(),
+            width: 8,
+            height: 8,
+            suite: crate::measure::Suite::Scaling,
+            primitive: Some("triangle".into()),
+            primitives: Some(n),
+            setting: None,
+        };
+        let mut r = Row::failed(label, &Status::Ok, None);
+        r.tessellate = estimate(&[ms * 1e6]);
+        r.triangles = Some(n);
+        r.vertices = Some(3 * n);
+        r.noisy = noisy.then(|| "the machine was slow".to_string());
+        r
+    }
+
+    #[test]
+    fn a_point_measured_while_the_machine_was_slow_stays_out_of_the_fit() {
+        // 1 us per primitive, but the 5000 point timed at twice that: flagged, left out.
+        let rows: Vec<Row> = [1000, 2000, 5000, 10000, 20000]
+            .iter()
+            .map(|&n| {
+                point(
+                    n,
+                    n as f64 * 1e-3 * if n == 5000 { 2.0 } else { 1.0 },
+                    n == 5000,
+                )
+            })
+            .collect();
+        let points = scaling_points(&rows);
+        assert_eq!(points.len(), 4);
+        assert!(points.iter().all(|p| p.n != 5000));
+    }
 }

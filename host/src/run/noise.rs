@@ -1,9 +1,16 @@
 //! Noise detection: what else the machine did while a job was measured. Read from `/proc`
-//! before and after each job (two small reads each), and from the job's own samples (a drift
+//! before and after each job (two small reads each), from the machine's memory latency around
+//! it (a pointer chase of under a millisecond), and from the job's own samples (a drift
 //! between the first and second half), so that a row measured under interference says so.
 
 use crate::measure::records::Interference;
-use std::time::Instant;
+use std::sync::{Mutex, OnceLock};
+use std::time::{Duration, Instant};
+
+/// The machine's slowdown around a job (memory latency or arithmetic, against the run's
+/// median) past which the job is noisy: a virtual machine whose neighbours load the host's
+/// memory or share its cores runs everything slower, and its `/proc` shows no steal.
+pub const MACHINE_SLOW: f64 = 1.25;
 
 /// Other processes' CPU use (in cores, averaged over the job) past which a job is noisy.
 pub const OTHERS_CORES: f64 = 0.25;
@@ -28,6 +35,154 @@ pub struct Probe {
     worker_ns: Option<u64>,
     /// 1-minute load average.
     load1: f64,
+    /// The machine's speed, when probed.
+    pub speed: Option<Speed>,
+}
+
+impl Probe {
+    /// This probe with the machine's speed `speed`.
+    pub fn with_speed(self, speed: Option<Speed>) -> Probe {
+        Probe { speed, ..self }
+    }
+}
+
+/// How fast the machine is at a moment: two probes of under a millisecond each.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Speed {
+    /// Memory latency, ns per dependent load ([`memory_latency`]).
+    pub memory_ns: f64,
+    /// A fixed burst of arithmetic, ns ([`compute_time`]).
+    pub compute_ns: f64,
+}
+
+/// The last probe of the machine's speed, and when.
+fn last_speed() -> &'static Mutex<Option<(Instant, Speed)>> {
+    static LAST: Mutex<Option<(Instant, Speed)>> = Mutex::new(None);
+    &LAST
+}
+
+/// The machine's speed now (`None` where memory latency cannot be probed). With `reuse`, a
+/// probe under 100 ms old is returned instead: the one after the previous job serves as the
+/// one before the next.
+pub fn speed(reuse: bool) -> Option<Speed> {
+    let mut last = last_speed().lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((at, s)) = *last {
+        if reuse && at.elapsed() < Duration::from_millis(100) {
+            return Some(s);
+        }
+    }
+    let s = Speed {
+        memory_ns: memory_latency()?,
+        compute_ns: compute_time(),
+    };
+    *last = Some((Instant::now(), s));
+    Some(s)
+}
+
+/// A random cycle through 2 MiB of indices (Sattolo's algorithm, a fixed seed): following it,
+/// each load waits for the one before.
+fn chain() -> &'static [u32] {
+    static CHAIN: OnceLock<Vec<u32>> = OnceLock::new();
+    CHAIN.get_or_init(|| {
+        let n = (2 << 20) / 4;
+        let mut next: Vec<u32> = (0..n as u32).collect();
+        let mut s = 0x9E37_79B9_7F4A_7C15u64;
+        for i in (1..n).rev() {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            next.swap(i, (s % i as u64) as usize);
+        }
+        next
+    })
+}
+
+/// The machine's memory latency now, ns per dependent load from memory: the chain is flushed
+/// from every cache (so what the job before left cached does not count), then the median of
+/// three chases of 2,000 loads (under a millisecond in all). `None` where the caches cannot be
+/// flushed (x86-64 only).
+pub fn memory_latency() -> Option<f64> {
+    let chain = chain();
+    if !flush(chain) {
+        return None;
+    }
+    let mut at = 0u32;
+    let mut times: Vec<f64> = (0..3)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..2000 {
+                at = chain[at as usize];
+            }
+            t.elapsed().as_nanos() as f64 / 2000.0
+        })
+        .collect();
+    std::hint::black_box(at);
+    times.sort_by(f64::total_cmp);
+    Some(times[1])
+}
+
+/// The time of a fixed burst of arithmetic (eight independent multiply-add chains: as fast as
+/// the core's execution units allow), ns: a virtual CPU whose core's other hyperthread runs a
+/// neighbour's work gets fewer of them, and its `/proc` shows no steal. The median of three.
+pub fn compute_time() -> f64 {
+    let mut times: Vec<f64> = (0..3)
+        .map(|k| {
+            let mut x = [1u64, 2, 3, 4, 5, 6, 7, 8 + k];
+            let t = Instant::now();
+            for _ in 0..100_000 {
+                for v in x.iter_mut() {
+                    *v = v
+                        .wrapping_mul(6_364_136_223_846_793_005)
+                        .wrapping_add(1_442_695_040_888_963_407);
+                }
+                x = std::hint::black_box(x);
+            }
+            std::hint::black_box(x);
+            t.elapsed().as_nanos() as f64
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times[1]
+}
+
+/// Evicts `data` from every cache level; false where that is not supported.
+fn flush(data: &[u32]) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        for line in data.chunks(16) {
+            // SAFETY: the pointer is to live memory of this slice; clflush has no other
+            // precondition and is part of SSE2, which every x86-64 processor has.
+            unsafe { std::arch::x86_64::_mm_clflush(line.as_ptr().cast()) };
+        }
+        // SAFETY: a fence has no preconditions.
+        unsafe { std::arch::x86_64::_mm_mfence() };
+        true
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = data;
+        false
+    }
+}
+
+/// The run's median speed after its jobs so far (`None` under 8 of them); records `after`,
+/// the probe after this job, for the jobs to come.
+pub fn speed_baseline(after: Option<Speed>) -> Option<Speed> {
+    static HISTORY: Mutex<Vec<Speed>> = Mutex::new(Vec::new());
+    let mut h = HISTORY.lock().unwrap_or_else(|e| e.into_inner());
+    let median = |f: fn(&Speed) -> f64| {
+        let mut v: Vec<f64> = h.iter().map(f).collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let base = (h.len() >= 8).then(|| Speed {
+        memory_ns: median(|s| s.memory_ns),
+        compute_ns: median(|s| s.compute_ns),
+    });
+    if let Some(s) = after {
+        h.push(s);
+    }
+    base
 }
 
 fn clock_ticks_ns() -> u64 {
@@ -74,6 +229,7 @@ pub fn probe(worker: Option<u32>) -> Probe {
         host_ns: own_cpu_ns(),
         worker_ns: worker.and_then(|p| crate::run::process::cpu_ns(p as i32)),
         load1,
+        speed: None,
     }
 }
 
@@ -81,12 +237,14 @@ pub fn probe(worker: Option<u32>) -> Probe {
 /// processes kept the machine busy during it. `wet_ns` are the job's wet samples in order
 /// (empty for jobs without). `busy_before`: other processes were busy during the job just
 /// before, so a job too short for `/proc/stat`'s 10 ms ticks that shows them busy too is
-/// judged noisy (and busy).
+/// judged noisy (and busy). `baseline`: the run's median speed (see [`speed_baseline`]),
+/// against which the machine's speed before and after the job is judged.
 pub fn judge(
     before: &Probe,
     after: &Probe,
     wet_ns: &[u64],
     busy_before: bool,
+    baseline: Option<Speed>,
 ) -> (Interference, Option<String>, bool) {
     let wall = after.at.duration_since(before.at).as_nanos().max(1) as f64;
     let busy = after.busy_ns.saturating_sub(before.busy_ns) as f64;
@@ -102,6 +260,10 @@ pub fn judge(
         load_after: after.load1,
         others_cores: others / wall,
         steal_cores: steal / wall,
+        memory_latency_ratio: slowdown(before, after, baseline, |s| s.memory_ns),
+        compute_time_ratio: slowdown(before, after, baseline, |s| s.compute_ns),
+        memory_ns: faster(before, after, |s| s.memory_ns),
+        compute_ns: faster(before, after, |s| s.compute_ns),
     };
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
@@ -123,10 +285,37 @@ pub fn judge(
             "the hypervisor stole {:.0}% of a core during the job",
             i.steal_cores * 100.0
         ))
+    } else if let Some(r) = i.memory_latency_ratio.filter(|&r| r > MACHINE_SLOW) {
+        Some(format!(
+            "the machine was slow: memory latency {r:.2}x this run's median before and after \
+             the job"
+        ))
+    } else if let Some(r) = i.compute_time_ratio.filter(|&r| r > MACHINE_SLOW) {
+        Some(format!(
+            "the machine was slow: a fixed burst of arithmetic took {r:.2}x this run's median \
+             before and after the job"
+        ))
     } else {
         drift(wet_ns)
     };
     (i, why, measured || by_context)
+}
+
+/// The faster of the probes before and after a job, by `metric`.
+fn faster(before: &Probe, after: &Probe, metric: fn(&Speed) -> f64) -> Option<f64> {
+    Some(metric(&before.speed?).min(metric(&after.speed?)))
+}
+
+/// How much slower than `baseline` the machine was on both sides of a job, by `metric`: the
+/// faster of the probe before and the one after, over the baseline.
+fn slowdown(
+    before: &Probe,
+    after: &Probe,
+    baseline: Option<Speed>,
+    metric: fn(&Speed) -> f64,
+) -> Option<f64> {
+    let (a, b, m) = (before.speed?, after.speed?, baseline?);
+    (metric(&m) > 0.0).then(|| metric(&a).min(metric(&b)) / metric(&m))
 }
 
 /// A change between the first and the second half's medians of `samples` past [`DRIFT`].
@@ -166,6 +355,7 @@ mod tests {
             host_ns: 0,
             worker_ns: Some(0),
             load1: 1.0,
+            speed: None,
         }
     }
 
@@ -174,13 +364,13 @@ mod tests {
         let t = Instant::now();
         // 15 ms of other CPU in a 20 ms job: under the 20 ms floor of tick counts.
         let (before, after) = (at(t, 0, 0), at(t, 20, 15));
-        let (_, why, busy) = judge(&before, &after, &[], false);
+        let (_, why, busy) = judge(&before, &after, &[], false, None);
         assert_eq!((why, busy), (None, false));
-        let (i, why, busy) = judge(&before, &after, &[], true);
+        let (i, why, busy) = judge(&before, &after, &[], true, None);
         assert!((i.others_cores - 0.75).abs() < 1e-9 && busy);
         assert!(why.unwrap().contains("about 75% of a core"));
         // A long busy job is noisy, and busy, by itself.
-        let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false);
+        let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false, None);
         assert!(why.unwrap().contains("75% of a core") && busy);
     }
 
@@ -191,5 +381,49 @@ mod tests {
         assert!(drift(&steps).unwrap().contains("slower"));
         let steady: Vec<u64> = (0..40).map(|i| 10_000_000 + (i % 5) * 50_000).collect();
         assert_eq!(drift(&steady), None);
+    }
+
+    #[test]
+    fn a_job_between_two_slow_probes_is_noisy_and_one_slow_probe_is_not() {
+        let t = Instant::now();
+        let (before, after) = (at(t, 0, 0), at(t, 100, 0));
+        let sp = |memory_ns, compute_ns| {
+            Some(Speed {
+                memory_ns,
+                compute_ns,
+            })
+        };
+        let judged = |a, b| {
+            judge(
+                &before.with_speed(a),
+                &after.with_speed(b),
+                &[],
+                false,
+                sp(100.0, 1e5),
+            )
+        };
+        let (i, why, busy) = judged(sp(140.0, 1e5), sp(150.0, 1e5));
+        assert_eq!(i.memory_latency_ratio, Some(1.4));
+        assert!(why.unwrap().contains("memory latency 1.40x") && !busy);
+        let (i, why, _) = judged(sp(100.0, 1.5e5), sp(100.0, 1.6e5));
+        assert_eq!(i.compute_time_ratio, Some(1.5));
+        assert!(why.unwrap().contains("arithmetic took 1.50x"));
+        // One slow probe of two is a probe's own noise.
+        let (i, why, _) = judged(sp(100.0, 1e5), sp(180.0, 2e5));
+        assert_eq!(
+            (i.memory_latency_ratio, i.compute_time_ratio, why),
+            (Some(1.0), Some(1.0), None)
+        );
+    }
+
+    #[test]
+    fn the_speed_reads_and_is_reused_only_when_fresh() {
+        let Some(a) = speed(false) else {
+            return;
+        };
+        assert!(a.memory_ns > 0.0 && a.compute_ns > 0.0, "{a:?}");
+        assert_eq!(speed(true), Some(a));
+        std::thread::sleep(Duration::from_millis(120));
+        assert!(speed(true).is_some());
     }
 }

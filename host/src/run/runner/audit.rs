@@ -2,12 +2,51 @@
 //! sandbox denied, the frame's accuracy against its reference, and where a scaling series
 //! stops climbing.
 
-use super::{frame_hash, Runner};
+use super::{RunOptions, Runner};
 use crate::measure::{Row, Status};
 use crate::run::event::{Event, Reporter};
 use crate::run::plan::Job;
 use std::collections::HashMap;
 use std::path::PathBuf;
+
+/// Most timed calls of one adaptive scaling or tolerance point.
+const SCALING_SAMPLES: usize = 20;
+
+/// A tessellation job's samples, budget (ms) and target interval. A scaling or tolerance
+/// point is one of the dozen on a curve: adaptive, it stops at a 5% interval or 20 samples
+/// (the fits' r2 and slope CIs say what that gives), as the render sweep's points do.
+pub(super) fn tess_sampling(options: &RunOptions, job: &Job) -> (usize, u64, f64) {
+    let adaptive = options.tess_target_ci > 0.0;
+    let point = adaptive
+        && matches!(
+            job.label.suite,
+            crate::measure::Suite::Scaling | crate::measure::Suite::Tolerance
+        );
+    if point {
+        (
+            options.tess_samples.clamp(1, SCALING_SAMPLES),
+            options.tess_budget_ms,
+            options.tess_target_ci.max(0.05),
+        )
+    } else {
+        (
+            options.tess_samples.max(1),
+            options.tess_budget_ms,
+            options.tess_target_ci,
+        )
+    }
+}
+
+/// A 64-bit FNV-1a hash of a frame's pixels, in hex: frames of two settings are the same
+/// picture when their hashes are.
+pub fn frame_hash(data: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in data {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
 
 impl Runner<'_> {
     /// A failure the sandbox caused, named as such (`sandbox denied reading /etc/shadow: ...`)

@@ -4,6 +4,7 @@
 mod audit;
 mod handle;
 
+pub use audit::frame_hash;
 use audit::scaling_series;
 use handle::{Line, Worker};
 
@@ -26,9 +27,6 @@ use crate::run::event::{Event, Reporter};
 use crate::run::plan::{Job, JobKind, SceneEntry};
 use crate::run::process::{ForkWatch, State};
 use crate::run::protocol::{RenderJob, Reply, Request, SampleCounts, Samples, Stage, TessJob};
-
-/// Most timed calls of one adaptive scaling or tolerance point.
-const SCALING_SAMPLES: usize = 20;
 
 /// Options of a run's execution.
 #[derive(Clone, Debug)]
@@ -70,17 +68,6 @@ pub struct RunOptions {
 
 /// How often a running job's worker is checked (memory, interrupt).
 const POLL: Duration = Duration::from_millis(10);
-
-/// A 64-bit FNV-1a hash of a frame's pixels, in hex: frames of two settings are the same
-/// picture when their hashes are.
-pub fn frame_hash(data: &[u8]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in data {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
 
 /// Why a job produced no samples, seen from the runner.
 enum Lost {
@@ -352,32 +339,16 @@ impl<'a> Runner<'a> {
                 })
             }
             JobKind::Tessellate { measure_error } => {
-                // A scaling or tolerance point is one of the dozen on a curve: adaptive, it
-                // stops at a 5% interval or 20 samples (the fits' r2 and slope CIs say what
-                // that gives), as the render sweep's points do.
-                let adaptive = self.options.tess_target_ci > 0.0;
-                let scaling = adaptive
-                    && matches!(
-                        job.label.suite,
-                        crate::measure::Suite::Scaling | crate::measure::Suite::Tolerance
-                    );
+                let (samples, budget_ms, target_ci) = audit::tess_sampling(&self.options, job);
                 Request::Tessellate(TessJob {
                     plugin: job.label.plugin.clone(),
                     job: job.label.job,
                     scene_file,
                     knobs: job.knobs.clone(),
                     warmup: self.options.tess_warmup,
-                    samples: if scaling {
-                        self.options.tess_samples.clamp(1, SCALING_SAMPLES)
-                    } else {
-                        self.options.tess_samples.max(1)
-                    },
-                    budget_ms: self.options.tess_budget_ms,
-                    target_ci: if scaling {
-                        self.options.tess_target_ci.max(0.05)
-                    } else {
-                        self.options.tess_target_ci
-                    },
+                    samples,
+                    budget_ms,
+                    target_ci,
                     return_meshes: measure_error,
                 })
             }
@@ -390,6 +361,8 @@ impl<'a> Runner<'a> {
         let pid = worker.group.id();
         // Monitors start together with the job (a barrier inside `start`).
         let monitors = self.monitors.take().map(|m| m.start(pid));
+        // Probed before the job starts: the chase would compete with it.
+        let speed_before = crate::run::noise::speed(true);
         let worker = self.workers.get_mut(&job.plugin).expect("worker present");
         if worker.send(&request).is_err() {
             if let Some(m) = monitors {
@@ -448,7 +421,9 @@ impl<'a> Runner<'a> {
             match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
-                    self.noise = Some((noise_before, crate::run::noise::probe(Some(pid))));
+                    let after = crate::run::noise::probe(Some(pid))
+                        .with_speed(crate::run::noise::speed(false));
+                    self.noise = Some((noise_before.with_speed(speed_before), after));
                     self.finished = true;
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
                 }
@@ -656,8 +631,13 @@ impl<'a> Runner<'a> {
                     let busy_before = self
                         .busy_at
                         .is_some_and(|t| t.elapsed() < std::time::Duration::from_secs(1));
-                    let (interference, why, busy) =
-                        crate::run::noise::judge(&before, &after, &row.frames_ns, busy_before);
+                    let (interference, why, busy) = crate::run::noise::judge(
+                        &before,
+                        &after,
+                        &row.frames_ns,
+                        busy_before,
+                        crate::run::noise::speed_baseline(after.speed),
+                    );
                     // Kept busy by others (measurably, or short and busy after a busy job).
                     self.busy_at = busy.then(Instant::now);
                     row.interference = Some(interference);
