@@ -376,6 +376,9 @@ pub fn write_report(run_dir: &Path, info: &RunInfo, rows: &[Row]) -> std::io::Re
     }
     h += "<h2>Run</h2>\n";
     h += &facts(info);
+    if let Some(line) = crate::report::summary::machine_line(rows) {
+        let _ = writeln!(h, "<p>{}</p>", esc(&line));
+    }
 
     for t in tables {
         let _ = writeln!(h, "<h2>{}</h2>", esc(t.title));

@@ -33,6 +33,36 @@ pub fn wall_line(rows: &[Row]) -> Option<String> {
     Some(format!("job time {total:.1} s: {}", parts.join(", ")))
 }
 
+/// How fast the machine ran during the run, from the speed probes around its jobs: the median
+/// burst of arithmetic against the fastest, and the jobs judged slow. Two runs' lines say
+/// whether their timings can be compared at all.
+pub fn machine_line(rows: &[Row]) -> Option<String> {
+    let mut probes: Vec<f64> = rows
+        .iter()
+        .filter_map(|r| r.interference.as_ref()?.compute_ns)
+        .collect();
+    if probes.len() < 8 {
+        return None;
+    }
+    probes.sort_by(f64::total_cmp);
+    let (fastest, median) = (probes[0], probes[probes.len() / 2]);
+    let slow = rows
+        .iter()
+        .filter(|r| {
+            r.noisy
+                .as_deref()
+                .is_some_and(|n| n.starts_with("the machine was slow"))
+        })
+        .count();
+    Some(format!(
+        "machine speed: a burst of arithmetic took {:.0} us at the median job, {:.2}x its fastest \
+         ({:.0} us); {slow} jobs measured while the machine was slow (noisy)",
+        median / 1e3,
+        median / fastest,
+        fastest / 1e3,
+    ))
+}
+
 /// A finished job as one plain line for logs: `[12/160] resvg tiger.svg render: ok, wet
 /// median 1.234 ms`.
 pub fn job_line(r: &Row, done: usize, total: usize) -> String {
@@ -143,4 +173,66 @@ pub fn scene_summary_table(rows: &[Row]) -> comfy_table::Table {
         ]);
     }
     t
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::records::Interference;
+    use crate::measure::{JobLabel, Status};
+    use crate::run::protocol::JobId;
+
+    #[test]
+    fn the_machine_line_gives_the_median_probe_against_the_fastest_and_the_slow_jobs() {
+        let row = |i: u64, compute_us: f64| {
+            let label = JobLabel {
+                job: JobId(i),
+                plugin: "resvg".into(),
+                plugin_version: "1".into(),
+                plugin_path: Default::default(),
+                scene: format!("{i}.svg"),
+                scene_path: Default::default(),
+                knobs: Default::default(),
+                width: 8,
+                height: 8,
+                suite: crate::measure::Suite::Render,
+                primitive: None,
+                primitives: None,
+                setting: None,
+            };
+            let mut r = Row::failed(label, &Status::Ok, None);
+            r.interference = Some(Interference {
+                load_before: 0.0,
+                load_after: 0.0,
+                others_cores: 0.0,
+                steal_cores: 0.0,
+                memory_latency_ratio: None,
+                compute_time_ratio: None,
+                memory_ns: Some(120.0),
+                compute_ns: Some(compute_us * 1e3),
+            });
+            if compute_us > 300.0 {
+                r.noisy = Some("the machine was slow: a fixed burst of arithmetic took".into());
+            }
+            r
+        };
+        assert_eq!(machine_line(&[row(0, 223.0)]), None, "too few probes");
+        let rows: Vec<Row> = (0..10)
+            .map(|i| {
+                row(
+                    i,
+                    if i < 4 {
+                        223.0
+                    } else {
+                        268.0 + i as f64 * 10.0
+                    },
+                )
+            })
+            .collect();
+        let line = machine_line(&rows).unwrap();
+        assert!(
+            line.contains("took 318 us at the median job, 1.43x its fastest (223 us); 6 jobs"),
+            "{line}"
+        );
+    }
 }

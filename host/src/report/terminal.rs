@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use crate::analyze::fit::{scaling_fits, THESIS_FITS};
 use crate::measure::Row;
 use crate::report::csvfiles::{counter, ms, scaling_points};
-use crate::report::summary::{job_line, scene_summary_table, wall_line};
+use crate::report::summary::{job_line, machine_line, scene_summary_table, wall_line};
 use crate::report::sweep::{identical_settings, sweep_points, SweepPoint};
 pub(crate) use crate::report::table::short;
 pub use crate::report::table::{new_table, table};
@@ -559,7 +559,7 @@ impl Reporter for TerminalReporter {
                 for line in status_counts(rows) {
                     crate::outln!("{line}");
                 }
-                if let Some(line) = wall_line(rows) {
+                for line in wall_line(rows).into_iter().chain(machine_line(rows)) {
                     crate::outln!("{line}");
                 }
                 for line in qualified_lines(rows) {
