@@ -248,16 +248,7 @@ fn a_gpu_renderer_on_a_software_adapter_has_its_sweep_skipped_unless_asked() {
     let run = host(&[&base[..], &["--name", "plain"]].concat(), None);
     run.ok();
     let rows = rows_of(&out.path().join("plain"));
-    let render = row(&rows, "wgpu-tess", "star.svg");
-    let software = render["device"]["device_type"] == "Cpu"
-        || render["device"]["adapter"]
-            .as_str()
-            .is_some_and(|a| a.contains("llvmpipe"));
-    if !render["status"].as_str().unwrap().starts_with("ok") || !software {
-        eprintln!(
-            "skipped: wgpu-tess is not on a software adapter here ({})",
-            render["device"]
-        );
+    if !ok_on_software_adapter(row(&rows, "wgpu-tess", "star.svg")) {
         return;
     }
     let sweep: Vec<_> = rows.iter().filter(|r| r["suite"] == "sweep").collect();
@@ -329,15 +320,7 @@ fn a_gpu_renderer_on_a_software_adapter_samples_a_quarter_budget_and_no_dry_afte
     .ok();
     let rows = rows_of(&out.path().join("quarter"));
     let gpu = row(&rows, "wgpu-tess", "star.svg");
-    let software = gpu["device"]["device_type"] == "Cpu"
-        || gpu["device"]["adapter"]
-            .as_str()
-            .is_some_and(|a| a.contains("llvmpipe"));
-    if !gpu["status"].as_str().unwrap().starts_with("ok") || !software {
-        eprintln!(
-            "skipped: wgpu-tess is not on a software adapter here ({})",
-            gpu["device"]
-        );
+    if !ok_on_software_adapter(gpu) {
         return;
     }
     let cold_ms = gpu["cold_render_ns"].as_f64().unwrap() / 1e6;
@@ -363,6 +346,22 @@ fn a_gpu_renderer_on_a_software_adapter_samples_a_quarter_budget_and_no_dry_afte
         "{}",
         cpu["dry_ns"]
     );
+}
+
+/// Whether wgpu-tess's row is ok on a software adapter (llvmpipe); says it skips otherwise.
+fn ok_on_software_adapter(r: &serde_json::Value) -> bool {
+    let software = r["device"]["device_type"] == "Cpu"
+        || r["device"]["adapter"]
+            .as_str()
+            .is_some_and(|a| a.contains("llvmpipe"));
+    let ok = r["status"].as_str().unwrap().starts_with("ok") && software;
+    if !ok {
+        eprintln!(
+            "skipped: wgpu-tess is not on a software adapter here ({})",
+            r["device"]
+        );
+    }
+    ok
 }
 
 fn rows_of(dir: &Path) -> Vec<serde_json::Value> {
