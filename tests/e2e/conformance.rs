@@ -170,6 +170,14 @@ fn filters_are_path_prefixes_and_globs() {
     // `text/` used to match `painting/context/...text...` too.
     let run = crate::support::conformance("resvg", &["--filter", "text/", "--no-direct"]);
     assert!(!run.recs.is_empty());
+    // Nothing is timed: the machine's speed is not probed around the jobs.
+    let rows = crate::support::rows(&run.dir);
+    assert!(
+        rows.iter()
+            .all(|r| r["interference"]["compute_ns"].is_null()),
+        "{:?}",
+        rows.first().map(|r| &r["interference"])
+    );
     assert!(
         run.recs.iter().all(|r| r[1].starts_with("text/")),
         "{:?}",

@@ -313,6 +313,8 @@ pub fn run(plugin_args: &PluginArgs, args: &StabilityArgs) -> Result<()> {
         tess_samples: 3,
         tess_budget_ms: 200,
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
+        // Nothing is timed: images only.
+        timed: false,
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let rows = run_tool_jobs_on(&plugins, &scenes, &jobs, options, args.jobs.get())?;

@@ -557,6 +557,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         memory_limit,
         interrupt,
         sandbox,
+        timed: true,
     };
     let mut files_out = FileReporter::resume(&run_dir, &done)?;
     let mut terminal = TerminalReporter::new();

@@ -64,6 +64,9 @@ pub struct RunOptions {
     pub interrupt: Arc<AtomicBool>,
     /// Whether workers are sandboxed, and how.
     pub sandbox: crate::run::sandbox::Setting,
+    /// Whether the jobs' timings matter: the machine's speed is then probed around each job
+    /// (see [`crate::run::noise::speed`]); suites that time nothing skip the 2 ms.
+    pub timed: bool,
 }
 
 /// How often a running job's worker is checked (memory, interrupt).
@@ -126,6 +129,7 @@ impl RunOptions {
             memory_limit: None,
             interrupt: Arc::default(),
             sandbox: crate::run::sandbox::Setting::Off,
+            timed: true,
         }
     }
 }
@@ -362,7 +366,11 @@ impl<'a> Runner<'a> {
         // Monitors start together with the job (a barrier inside `start`).
         let monitors = self.monitors.take().map(|m| m.start(pid));
         // Probed before the job starts: the chase would compete with it.
-        let speed_before = crate::run::noise::speed(true);
+        let speed_before = self
+            .options
+            .timed
+            .then(|| crate::run::noise::speed(true))
+            .flatten();
         let worker = self.workers.get_mut(&job.plugin).expect("worker present");
         if worker.send(&request).is_err() {
             if let Some(m) = monitors {
@@ -421,8 +429,12 @@ impl<'a> Runner<'a> {
             match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
-                    let after = crate::run::noise::probe(Some(pid))
-                        .with_speed(crate::run::noise::speed(false));
+                    let after = crate::run::noise::probe(Some(pid)).with_speed(
+                        self.options
+                            .timed
+                            .then(|| crate::run::noise::speed(false))
+                            .flatten(),
+                    );
                     self.noise = Some((noise_before.with_speed(speed_before), after));
                     self.finished = true;
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));

@@ -352,6 +352,8 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
         scene_options: options.clone(),
         memory_limit: MemoryLimit::Fraction(0.5).bytes(info.machine.memory_bytes),
         sandbox: crate::run::plan::sandbox_for(&scenes, &options),
+        // Nothing is timed: images only.
+        timed: false,
         ..RunOptions::new(run_dir.clone(), samples)
     };
     let names: Vec<String> = renderers
