@@ -88,6 +88,19 @@ pub struct ScalingPoint {
     pub vertices: usize,
     /// Median time in milliseconds.
     pub median_ms: f64,
+    /// Measured under interference (`noisy`): left out of the fits while 3 others remain.
+    pub noisy: bool,
+}
+
+/// The points a fit uses: those not measured under interference when at least 3 are, else
+/// all of them (on a machine busy throughout, a fit of noisy points beats none).
+fn usable<'a>(points: impl Iterator<Item = &'a ScalingPoint> + Clone) -> Vec<&'a ScalingPoint> {
+    let clean: Vec<&ScalingPoint> = points.clone().filter(|p| !p.noisy).collect();
+    if clean.len() >= 3 {
+        clean
+    } else {
+        points.collect()
+    }
 }
 
 /// A fitted line of one (plugin, primitive, series).
@@ -129,11 +142,11 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
             ("all", 0, usize::MAX),
         ];
         for (name, lo, hi) in series {
-            let pts: Vec<(f64, f64)> = of
-                .iter()
-                .filter(|p| (lo..=hi).contains(&p.n))
-                .map(|p| (p.n as f64, p.median_ms))
-                .collect();
+            let pts: Vec<(f64, f64)> =
+                usable(of.iter().copied().filter(|p| (lo..=hi).contains(&p.n)))
+                    .iter()
+                    .map(|p| (p.n as f64, p.median_ms))
+                    .collect();
             if let Some(fit) = fit_line(&pts) {
                 out.push(ScalingFit {
                     plugin: plugin.clone(),
@@ -145,7 +158,7 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
             }
         }
         for x in ["triangles", "vertices"] {
-            let pts: Vec<(f64, f64)> = of
+            let pts: Vec<(f64, f64)> = usable(of.iter().copied())
                 .iter()
                 .map(|p| {
                     let units = if x == "triangles" {

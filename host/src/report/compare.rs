@@ -134,8 +134,8 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
             .fold(0x5EED_u64, |h, b| h.rotate_left(5) ^ b as u64);
         // A row measured under interference says nothing about the plugin: not judged.
         // So is a pair measured on a machine of different speed (its probes say so).
-        let noisy = !th.judge_noisy
-            && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n).is_some());
+        let noisy =
+            !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n));
         let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
@@ -323,19 +323,21 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
 /// neighbours), so the pair says nothing about the plugin.
 pub const MACHINE_DIFFERS: (f64, f64) = (0.25, 0.10);
 
-/// How much faster or slower the machine ran the new row's job than the old one's, when its
-/// speed probes differ by over [`MACHINE_DIFFERS`]: the ratio new over old that does.
-pub fn machine_differs(o: &Row, n: &Row) -> Option<f64> {
-    let (a, b) = (o.interference.as_ref()?, n.interference.as_ref()?);
+/// Whether the machine ran the two rows' jobs at different speeds: one of their speed probes
+/// differs between them by over its share of [`MACHINE_DIFFERS`].
+pub fn machine_differs(o: &Row, n: &Row) -> bool {
+    let (Some(a), Some(b)) = (o.interference.as_ref(), n.interference.as_ref()) else {
+        return false;
+    };
     [
         (a.compute_ns, b.compute_ns, MACHINE_DIFFERS.1),
         (a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0),
     ]
     .into_iter()
-    .filter_map(|(x, y, share)| {
-        Some(y? / x?).filter(|r| r.is_finite() && *r > 0.0 && r.ln().abs() > (1.0 + share).ln())
+    .any(|(x, y, share)| match (x, y) {
+        (Some(x), Some(y)) if x > 0.0 && y > 0.0 => (y / x).ln().abs() > (1.0 + share).ln(),
+        _ => false,
     })
-    .next()
 }
 
 /// How an accuracy change is called: `less accurate` past the threshold, `more accurate`

@@ -227,13 +227,12 @@ pub fn write_counters_csv(path: &Path, rows: &[Row]) -> std::io::Result<()> {
     w.flush()
 }
 
-/// The scaling points of the rows that the fits use: ok scaling rows with a count and a time,
-/// not measured under interference (a point timed while the machine was slow would bend the
-/// line; `scaling.csv` keeps it, with its `noisy` reason).
+/// The scaling points of the rows (ok scaling rows with a count and a time), each marked
+/// when measured under interference: the fits leave those out (a point timed while the
+/// machine was slow bends the line; `scaling.csv` keeps it, with its `noisy` reason).
 pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
     rows.iter()
         .filter(|r| r.label.suite == crate::measure::Suite::Scaling && r.is_ok())
-        .filter(|r| r.noisy.is_none())
         .filter_map(|r| {
             Some(ScalingPoint {
                 plugin: r.label.plugin.clone(),
@@ -242,6 +241,7 @@ pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
                 triangles: r.triangles?,
                 vertices: r.vertices?,
                 median_ms: r.tessellate.as_ref()?.median / 1e6,
+                noisy: r.noisy.is_some(),
             })
         })
         .collect()
@@ -486,8 +486,19 @@ mod tests {
                 )
             })
             .collect();
-        let points = scaling_points(&rows);
-        assert_eq!(points.len(), 4);
-        assert!(points.iter().all(|p| p.n != 5000));
+        let fits = crate::analyze::fit::scaling_fits(&scaling_points(&rows));
+        let high = fits
+            .iter()
+            .find(|f| f.series == "high" && f.x == "primitives")
+            .unwrap();
+        assert_eq!(high.fit.n, 4);
+        assert!((high.fit.r2 - 1.0).abs() < 1e-9, "{:?}", high.fit);
+        // With every point noisy (a machine busy throughout), all of them are fitted.
+        let busy: Vec<Row> = [1000, 2000, 5000]
+            .iter()
+            .map(|&n| point(n, n as f64 * 1e-3, true))
+            .collect();
+        let fits = crate::analyze::fit::scaling_fits(&scaling_points(&busy));
+        assert!(fits.iter().any(|f| f.series == "high" && f.fit.n == 3));
     }
 }

@@ -1,7 +1,8 @@
 //! Noise detection: what else the machine did while a job was measured. Read from `/proc`
-//! before and after each job (two small reads each), from the machine's memory latency around
-//! it (a pointer chase of under a millisecond), and from the job's own samples (a drift
-//! between the first and second half), so that a row measured under interference says so.
+//! before and after each job (two small reads each), from the machine's speed around it (a
+//! burst of arithmetic and a pointer chase, under 2 ms), and from the job's own samples (a
+//! drift between the first and second half), so that a row measured under interference says
+//! so.
 
 use crate::measure::records::Interference;
 use std::sync::{Mutex, OnceLock};
@@ -165,11 +166,14 @@ fn flush(data: &[u32]) -> bool {
     }
 }
 
-/// The run's median speed after its jobs so far (`None` under 8 of them); records `after`,
-/// the probe after this job, for the jobs to come.
+/// Probes the run's median speed is taken over, at most (the latest).
+const HISTORY: usize = 4096;
+
+/// The run's median speed after its jobs so far (`None` under 8 of them; the latest 4,096
+/// when there are more); records `after`, the probe after this job, for the jobs to come.
 pub fn speed_baseline(after: Option<Speed>) -> Option<Speed> {
-    static HISTORY: Mutex<Vec<Speed>> = Mutex::new(Vec::new());
-    let mut h = HISTORY.lock().unwrap_or_else(|e| e.into_inner());
+    static PROBES: Mutex<Vec<Speed>> = Mutex::new(Vec::new());
+    let mut h = PROBES.lock().unwrap_or_else(|e| e.into_inner());
     let median = |f: fn(&Speed) -> f64| {
         let mut v: Vec<f64> = h.iter().map(f).collect();
         v.sort_by(f64::total_cmp);
@@ -180,6 +184,9 @@ pub fn speed_baseline(after: Option<Speed>) -> Option<Speed> {
         compute_ns: median(|s| s.compute_ns),
     });
     if let Some(s) = after {
+        if h.len() == HISTORY {
+            h.remove(0);
+        }
         h.push(s);
     }
     base
