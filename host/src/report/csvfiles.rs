@@ -447,23 +447,17 @@ mod tests {
     use super::*;
     use crate::analyze::estimate;
     use crate::measure::{JobLabel, Status};
-    use crate::run::protocol::JobId;
 
     fn point(n: usize, ms: f64, noisy: bool) -> Row {
         let label = JobLabel {
-            job: JobId(n as u64),
-            plugin: "lyon".into(),
-            plugin_version: "1".into(),
-            plugin_path: Default::default(),
-            scene: format!("scaling/triangle-{n}.svg"),
-            scene_path: Default::default(),
-            knobs: Default::default(),
-            width: 8,
-            height: 8,
-            suite: crate::measure::Suite::Scaling,
             primitive: Some("triangle".into()),
             primitives: Some(n),
-            setting: None,
+            ..JobLabel::for_test(
+                n as u64,
+                "lyon",
+                &format!("scaling/triangle-{n}.svg"),
+                crate::measure::Suite::Scaling,
+            )
         };
         let mut r = Row::failed(label, &Status::Ok, None);
         r.tessellate = estimate(&[ms * 1e6]);

@@ -180,26 +180,16 @@ mod tests {
     use super::*;
     use crate::measure::records::Interference;
     use crate::measure::{JobLabel, Status};
-    use crate::run::protocol::JobId;
 
     #[test]
     fn the_machine_line_gives_the_median_probe_against_the_fastest_and_the_slow_jobs() {
         let row = |i: u64, compute_us: f64| {
-            let label = JobLabel {
-                job: JobId(i),
-                plugin: "resvg".into(),
-                plugin_version: "1".into(),
-                plugin_path: Default::default(),
-                scene: format!("{i}.svg"),
-                scene_path: Default::default(),
-                knobs: Default::default(),
-                width: 8,
-                height: 8,
-                suite: crate::measure::Suite::Render,
-                primitive: None,
-                primitives: None,
-                setting: None,
-            };
+            let label = JobLabel::for_test(
+                i,
+                "resvg",
+                &format!("{i}.svg"),
+                crate::measure::Suite::Render,
+            );
             let mut r = Row::failed(label, &Status::Ok, None);
             r.interference = Some(Interference {
                 load_before: 0.0,

@@ -316,23 +316,11 @@ mod tests {
     use crate::analyze::{estimate, image::ImageDiff};
     use crate::measure::{JobLabel, Status};
     use crate::report::read_rows;
-    use crate::run::protocol::JobId;
 
     fn row(setting: &str, scene: &str, ok: bool, wet_ms: f64, mae: f64) -> Row {
         let label = JobLabel {
-            job: JobId(0),
-            plugin: "gpu".into(),
-            plugin_version: "1".into(),
-            plugin_path: Default::default(),
-            scene: scene.into(),
-            scene_path: Default::default(),
-            knobs: Default::default(),
-            width: 8,
-            height: 8,
-            suite: crate::measure::Suite::Sweep,
-            primitive: None,
-            primitives: None,
             setting: Some(setting.into()),
+            ..JobLabel::for_test(0, "gpu", scene, crate::measure::Suite::Sweep)
         };
         let status = if ok {
             Status::Ok

@@ -302,21 +302,15 @@ pub fn render_job(
     // A GPU renderer on a software adapter whose cold frame alone took its whole budget takes
     // no dry samples: its cold pair was one, pipelines included, and each more costs as much
     // as a wet frame of llvmpipe.
-    let no_dry = on_software && n.target_ci > 0.0 && cold_render_ns / 1_000_000 > n.budget_ms;
-    let (min_dry, min_wet) = match (slow, no_dry) {
-        (_, true) => (0, 3),
-        (true, false) => (1, 3),
-        _ => (3, 5),
-    };
-    let mut dry_end = Stop::Count;
+    // (A slow frame is one of a job with a budget: without one, nothing is skipped.)
+    let no_dry =
+        slow && on_software && n.target_ci > 0.0 && cold_render_ns / 1_000_000 > n.budget_ms;
+    let (min_dry, min_wet) = if slow { (1, 3) } else { (3, 5) };
+    let mut dry_end = if no_dry { Stop::Software } else { Stop::Count };
     // Sub-millisecond dry samples are batched as wet frames are: k (prepare + frame) pairs per
     // sample, k from the cold pair (never faster than a warm one, so k errs small).
     let dry_batch = batch_for(&[cold_prepare_ns + cold_render_ns]);
-    for i in 0..n.dry {
-        if no_dry {
-            dry_end = Stop::Software;
-            break;
-        }
+    for i in 0..if no_dry { 0 } else { n.dry } {
         if let Some(end) = should_stop(&dry_ns, min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;

@@ -89,12 +89,10 @@ pub(crate) fn generated_scenes(
         );
         anyhow::Ok((i, plan::load_one(&name, &path, &fontdb, &options)))
     });
-    let mut loaded: Vec<Option<plan::SceneEntry>> = (0..todo.len()).map(|_| None).collect();
-    for d in done {
-        let (i, entry) = d?;
-        loaded[i] = Some(entry);
-    }
-    let mut loaded: Vec<plan::SceneEntry> = loaded.into_iter().flatten().collect();
+    // Back in the order of `todo`: each series climbs from its smallest count.
+    let mut done = done.into_iter().collect::<Result<Vec<_>>>()?;
+    done.sort_by_key(|d| d.0);
+    let mut loaded: Vec<plan::SceneEntry> = done.into_iter().map(|d| d.1).collect();
     let meta = todo;
     let first = scenes.len();
     for (entry, m) in loaded.iter_mut().zip(meta) {

@@ -432,8 +432,8 @@ pub fn sweep_orphans() {
 
 /// Watches a job for a fork bomb: the system's task count is cheap to read; the group is
 /// counted when that count has grown by `TASK_SLACK` (128) over its lowest point in the job,
-/// and at least every `COUNT_EVERY` (500 ms) whatever it does (other work finishing on a loaded machine
-/// can hide a bomb's growth in the system's count).
+/// and at least every `COUNT_EVERY` (500 ms) whatever it does (other work finishing on a
+/// loaded machine can hide a bomb's growth in the system's count).
 pub struct ForkWatch {
     baseline: u64,
     counted: Instant,

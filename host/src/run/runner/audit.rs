@@ -49,6 +49,15 @@ pub fn frame_hash(data: &[u8]) -> String {
 }
 
 impl Runner<'_> {
+    /// The machine's speed now (see [`crate::run::noise::speed`]), in runs whose timings
+    /// matter; `reuse` takes a probe under 100 ms old.
+    pub(super) fn speed(&self, reuse: bool) -> Option<crate::run::noise::Speed> {
+        self.options
+            .timed
+            .then(|| crate::run::noise::speed(reuse))
+            .flatten()
+    }
+
     /// A failure the sandbox caused, named as such (`sandbox denied reading /etc/shadow: ...`)
     /// with one line for the terminal.
     pub(super) fn sandbox_denial(

@@ -366,11 +366,7 @@ impl<'a> Runner<'a> {
         // Monitors start together with the job (a barrier inside `start`).
         let monitors = self.monitors.take().map(|m| m.start(pid));
         // Probed before the job starts: the chase would compete with it.
-        let speed_before = self
-            .options
-            .timed
-            .then(|| crate::run::noise::speed(true))
-            .flatten();
+        let speed_before = self.speed(true);
         let worker = self.workers.get_mut(&job.plugin).expect("worker present");
         if worker.send(&request).is_err() {
             if let Some(m) = monitors {
@@ -429,12 +425,7 @@ impl<'a> Runner<'a> {
             match line {
                 Ok(Line::Reply(Reply::StageStarted { stage: s, .. })) => stage = Some(s),
                 Ok(Line::Reply(Reply::Finished { result, .. })) => {
-                    let after = crate::run::noise::probe(Some(pid)).with_speed(
-                        self.options
-                            .timed
-                            .then(|| crate::run::noise::speed(false))
-                            .flatten(),
-                    );
+                    let after = crate::run::noise::probe(Some(pid)).with_speed(self.speed(false));
                     self.noise = Some((noise_before.with_speed(speed_before), after));
                     self.finished = true;
                     break result.map_err(|f| Lost::Failed(Status::from_failure(&f), f.stage));
