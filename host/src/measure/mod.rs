@@ -1,6 +1,8 @@
 //! Measurement rows: a job's raw samples (or its failure) become one [`Row`] with estimates.
 
 pub mod records;
+#[cfg(test)]
+mod testing;
 
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -254,29 +256,6 @@ pub struct JobLabel {
     /// Sweep jobs: the knob setting this job varies (`msaa=4`).
     #[serde(default)]
     pub setting: Option<String>,
-}
-
-#[cfg(test)]
-impl JobLabel {
-    /// A label for unit tests: job `job` of `plugin` on `scene` in `suite`, 8 x 8, nothing
-    /// else set.
-    pub fn for_test(job: u64, plugin: &str, scene: &str, suite: Suite) -> JobLabel {
-        JobLabel {
-            job: crate::run::protocol::JobId(job),
-            plugin: plugin.into(),
-            plugin_version: "1".into(),
-            plugin_path: Default::default(),
-            scene: scene.into(),
-            scene_path: Default::default(),
-            knobs: Default::default(),
-            width: 8,
-            height: 8,
-            suite,
-            primitive: None,
-            primitives: None,
-            setting: None,
-        }
-    }
 }
 
 /// Which suite a row belongs to; written as its lowercase name.
