@@ -36,6 +36,7 @@ mod renderer;
 mod scene;
 #[expect(non_local_definitions, reason = "abi_stable's sabi_trait expansion")]
 mod tessellator;
+mod wire;
 
 pub use common::{
     knob, Counter, ErrorKind, KnobKind, KnobSetting, KnobSpec, KnobValue, PluginError, Property,
@@ -64,3 +65,4 @@ pub use tessellator::{
 
 /// Re-exported so plugins name the same abi_stable as this crate.
 pub use abi_stable;
+pub use wire::SceneWithoutSvg;

@@ -598,7 +598,7 @@ pub struct Scene {
     /// Everything this scene uses.
     pub features: Features,
     /// The SVG source (decompressed when the file was `.svgz`), for renderers that parse SVG
-    /// themselves.
+    /// themselves. A tessellator works from the display list: the host may give it `svg` empty.
     #[serde(with = "svg_bytes")]
     pub svg: RVec<u8>,
     /// The SVG's file name (for messages).

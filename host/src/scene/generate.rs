@@ -3,34 +3,8 @@
 //! a seed.
 
 use std::f64::consts::TAU;
-use std::fmt::Write;
 
 use crate::analyze::SplitMix64;
-
-/// A point written with `DIGITS` decimals, by integer arithmetic: `{:.3}` on floats goes
-/// through exact decimal conversion, which made writing a 100k-primitive scene slower than
-/// parsing it.
-#[derive(Clone, Copy)]
-struct Fixed<const DIGITS: u32>(f64, f64);
-
-impl<const DIGITS: u32> Fixed<DIGITS> {
-    fn coord(f: &mut std::fmt::Formatter<'_>, v: f64) -> std::fmt::Result {
-        let scale = 10i64.pow(DIGITS);
-        let n = (v * scale as f64).round() as i64;
-        let sign = if n < 0 { "-" } else { "" };
-        let a = n.unsigned_abs();
-        let s = scale as u64;
-        write!(f, "{sign}{}.{:0w$}", a / s, a % s, w = DIGITS as usize)
-    }
-}
-
-impl<const DIGITS: u32> std::fmt::Display for Fixed<DIGITS> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        Self::coord(f, self.0)?;
-        f.write_str(" ")?;
-        Self::coord(f, self.1)
-    }
-}
 
 /// A kind of primitive.
 #[derive(
@@ -156,112 +130,141 @@ fn unit(rng: &mut SplitMix64) -> f64 {
     (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64
 }
 
+/// A point in units of `10^-digits` of the drawing's user space: the SVG text writes it
+/// exactly, and the display list holds the value that text parses to.
+pub(crate) type Fx = (i64, i64);
+
+/// One segment of a generated outline.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Seg {
+    Move(Fx),
+    Line(Fx),
+    Quad(Fx, Fx),
+    Cubic(Fx, Fx, Fx),
+    Close,
+}
+
+/// One generated primitive: its outline, its colour and, for a line, its stroke width (in the
+/// same fixed units as the points); the others are filled.
+pub(crate) struct Shape {
+    pub(crate) segs: Vec<Seg>,
+    pub(crate) rgb: [u8; 3],
+    pub(crate) stroke: Option<i64>,
+}
+
+/// A generated scene before it is written: the canvas, its user space and the primitives.
+pub(crate) struct Drawing {
+    /// Canvas side in pixels.
+    pub(crate) size: f64,
+    /// Side of the `viewBox` (user units).
+    pub(crate) view_box: f64,
+    /// Decimals of every coordinate.
+    pub(crate) digits: u32,
+    /// What the file's comment says.
+    pub(crate) comment: String,
+    pub(crate) shapes: Vec<Shape>,
+}
+
+/// The CSS `hsl(hue, saturation, lightness)` colour as 8-bit sRGB.
+fn hsl(hue: f64, s: f64, l: f64) -> [u8; 3] {
+    let a = s * l.min(1.0 - l);
+    let f = |n: f64| {
+        let k = (n + hue / 30.0) % 12.0;
+        let v = l - a * (k - 3.0).min(9.0 - k).clamp(-1.0, 1.0);
+        (v * 255.0).round().clamp(0.0, 255.0) as u8
+    };
+    [f(0.0), f(8.0), f(4.0)]
+}
+
 /// The SVG text of one generated scene.
 pub fn generate(o: &GenerateOptions) -> String {
+    super::drawn::svg_text(&drawing(o))
+}
+
+/// The primitives of one generated scene (see [`generate`]).
+pub(crate) fn drawing(o: &GenerateOptions) -> Drawing {
     if o.layout == Layout::Thesis {
-        return generate_thesis(o);
+        return drawing_thesis(o);
     }
     let mut rng = SplitMix64::new(o.seed ^ (o.kind as u64).wrapping_mul(0x9E37_79B9));
-    let mut s = String::with_capacity(o.count * 96 + 256);
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{0}" viewBox="0 0 {0} {0}">"#,
-        o.size
-    );
-    let _ = writeln!(
-        s,
-        "<!-- vgpu-bench generate: {} {} primitives, seed {}, scale {} -->",
-        o.count,
-        o.kind.name(),
-        o.seed,
-        o.scale
-    );
     let r = o.scale;
+    let fx = |p: (f64, f64)| ((p.0 * 1000.0).round() as i64, (p.1 * 1000.0).round() as i64);
+    let mut shapes = Vec::with_capacity(o.count);
     for _ in 0..o.count {
         let cx = r + unit(&mut rng) * (o.size - 2.0 * r);
         let cy = r + unit(&mut rng) * (o.size - 2.0 * r);
         let rot = unit(&mut rng) * TAU;
         let hue = (unit(&mut rng) * 360.0).round();
         // Points on the circle of radius `k * r` around the centre, at angle `a` after rotation.
-        let at = |a: f64, k: f64| -> (f64, f64) {
+        let at = |a: f64, k: f64| -> Fx {
             let t = a + rot;
-            (cx + k * r * t.cos(), cy + k * r * t.sin())
+            fx((cx + k * r * t.cos(), cy + k * r * t.sin()))
         };
-        let f = |p: (f64, f64)| Fixed::<3>(p.0, p.1);
-        let d = match o.kind {
+        let mut segs = Vec::with_capacity(8);
+        match o.kind {
             Primitive::Triangle => {
-                let p: Vec<_> = (0..3).map(|i| at(i as f64 * TAU / 3.0, 1.0)).collect();
-                format!("M{}L{}L{}Z", f(p[0]), f(p[1]), f(p[2]))
+                segs.push(Seg::Move(at(0.0, 1.0)));
+                for i in 1..3 {
+                    segs.push(Seg::Line(at(i as f64 * TAU / 3.0, 1.0)));
+                }
             }
             Primitive::Polygon => {
-                let mut d = String::with_capacity(96);
-                for i in 0..6 {
-                    let _ = write!(
-                        d,
-                        "{}{}",
-                        if i == 0 { 'M' } else { 'L' },
-                        f(at(i as f64 * TAU / 6.0, 1.0))
-                    );
+                segs.push(Seg::Move(at(0.0, 1.0)));
+                for i in 1..6 {
+                    segs.push(Seg::Line(at(i as f64 * TAU / 6.0, 1.0)));
                 }
-                d + "Z"
             }
             Primitive::Quad => {
-                let mut d = format!("M{}", f(at(0.0, 1.0)));
+                segs.push(Seg::Move(at(0.0, 1.0)));
                 for i in 0..3 {
                     let a = i as f64 * TAU / 3.0;
-                    let _ = write!(
-                        d,
-                        "Q{} {}",
-                        f(at(a + TAU / 6.0, 1.6)),
-                        f(at(a + TAU / 3.0, 1.0))
-                    );
+                    segs.push(Seg::Quad(at(a + TAU / 6.0, 1.6), at(a + TAU / 3.0, 1.0)));
                 }
-                d + "Z"
             }
             Primitive::Cubic => {
                 let (p0, p1) = (at(0.0, 1.0), at(TAU / 2.0, 1.0));
-                format!(
-                    "M{}C{} {} {}C{} {} {}Z",
-                    f(p0),
-                    f(at(TAU * 0.15, 1.4)),
-                    f(at(TAU * 0.35, 1.4)),
-                    f(p1),
-                    f(at(TAU * 0.6, 0.5)),
-                    f(at(TAU * 0.9, 0.5)),
-                    f(p0)
-                )
+                segs.push(Seg::Move(p0));
+                segs.push(Seg::Cubic(at(TAU * 0.15, 1.4), at(TAU * 0.35, 1.4), p1));
+                segs.push(Seg::Cubic(at(TAU * 0.6, 0.5), at(TAU * 0.9, 0.5), p0));
             }
             Primitive::Bezigon => {
-                let mut d = format!("M{}", f(at(0.0, 1.0)));
+                segs.push(Seg::Move(at(0.0, 1.0)));
                 for i in 0..4 {
                     let a = i as f64 * TAU / 4.0;
                     let k1 = 0.9 + 0.5 * unit(&mut rng);
                     let k2 = 0.9 + 0.5 * unit(&mut rng);
-                    let _ = write!(
-                        d,
-                        "C{} {} {}",
-                        f(at(a + TAU / 12.0, k1)),
-                        f(at(a + TAU / 6.0, k2)),
-                        f(at(a + TAU / 4.0, 1.0))
-                    );
+                    segs.push(Seg::Cubic(
+                        at(a + TAU / 12.0, k1),
+                        at(a + TAU / 6.0, k2),
+                        at(a + TAU / 4.0, 1.0),
+                    ));
                 }
-                d + "Z"
             }
             Primitive::Line => {
-                let _ = writeln!(
-                    s,
-                    r#"<path d="M{}L{}" fill="none" stroke="hsl({hue},70%,40%)" stroke-width="{:.3}"/>"#,
-                    f(at(0.0, 1.0)),
-                    f(at(TAU / 2.0, 1.0)),
-                    r / 4.0
-                );
-                continue;
+                segs.push(Seg::Move(at(0.0, 1.0)));
+                segs.push(Seg::Line(at(TAU / 2.0, 1.0)));
             }
-        };
-        let _ = writeln!(s, r#"<path d="{d}" fill="hsl({hue},70%,50%)"/>"#);
+        }
+        let stroke = (o.kind == Primitive::Line).then(|| (r / 4.0 * 1000.0).round() as i64);
+        if stroke.is_none() {
+            segs.push(Seg::Close);
+        }
+        let rgb = hsl(hue, 0.7, if stroke.is_some() { 0.4 } else { 0.5 });
+        shapes.push(Shape { segs, rgb, stroke });
     }
-    s.push_str("</svg>\n");
-    s
+    Drawing {
+        size: o.size,
+        view_box: o.size,
+        digits: 3,
+        comment: format!(
+            "vgpu-bench generate: {} {} primitives, seed {}, scale {}",
+            o.count,
+            o.kind.name(),
+            o.seed,
+            o.scale
+        ),
+        shapes,
+    }
 }
 
 /// The unit shape of `kind` (corners at +-0.5) as path segments of points.
@@ -309,24 +312,13 @@ fn unit_shape(kind: Primitive) -> (&'static str, Vec<(f64, f64)>) {
 }
 
 /// The thesis layout (see [`Layout::Thesis`]); coordinates are written out, not transformed.
-fn generate_thesis(o: &GenerateOptions) -> String {
+fn drawing_thesis(o: &GenerateOptions) -> Drawing {
     let g = (o.count as f64).sqrt().floor() as usize;
     let n = g * g;
-    let mut s = String::with_capacity(n * 96 + 256);
-    let _ = writeln!(
-        s,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{0}" height="{0}" viewBox="0 0 100 100">"#,
-        o.size
-    );
-    let _ = writeln!(
-        s,
-        "<!-- vgpu-bench generate: {n} {} primitives, thesis layout ({g} x {g} grid for {}) -->",
-        o.kind.name(),
-        o.count
-    );
     let (verbs, pts) = unit_shape(o.kind);
     let cell = if g > 0 { 100.0 / g as f64 } else { 0.0 };
     let scale = 0.6 * cell;
+    let mut shapes = Vec::with_capacity(n);
     for i in 0..n {
         let (cx, cy) = (
             (i % g) as f64 * cell + cell / 2.0,
@@ -334,62 +326,49 @@ fn generate_thesis(o: &GenerateOptions) -> String {
         );
         let rot = i as f64 / o.count.max(1) as f64 * std::f64::consts::PI;
         let (c, sn) = (rot.cos(), rot.sin());
-        let at = |p: (f64, f64)| {
+        let at = |p: (f64, f64)| -> Fx {
             let (x, y) = (p.0 * scale, p.1 * scale);
-            Fixed::<4>(cx + x * c - y * sn, cy + x * sn + y * c)
+            let (x, y) = (cx + x * c - y * sn, cy + x * sn + y * c);
+            ((x * 1e4).round() as i64, (y * 1e4).round() as i64)
         };
-        let mut d = String::with_capacity(96);
+        let mut segs = Vec::with_capacity(verbs.len());
         let mut k = 0;
         for v in verbs.chars() {
-            let take = match v {
+            segs.push(match v {
+                'M' => Seg::Move(at(pts[k])),
+                'L' => Seg::Line(at(pts[k])),
+                'Q' => Seg::Quad(at(pts[k]), at(pts[k + 1])),
+                'C' => Seg::Cubic(at(pts[k]), at(pts[k + 1]), at(pts[k + 2])),
+                _ => Seg::Close,
+            });
+            k += match v {
                 'M' | 'L' => 1,
                 'Q' => 2,
                 'C' => 3,
                 _ => 0,
             };
-            d.push(v);
-            for (j, &p) in pts[k..k + take].iter().enumerate() {
-                let _ = write!(d, "{}{}", if j == 0 { "" } else { " " }, at(p));
-            }
-            k += take;
         }
-        let hue = (i * 360 / n.max(1)) as u32;
-        if o.kind == Primitive::Line {
-            let _ = writeln!(
-                s,
-                r#"<path d="{d}" fill="none" stroke="hsl({hue},70%,40%)" stroke-width="{:.4}"/>"#,
-                scale / 8.0
-            );
-        } else {
-            let _ = writeln!(s, r#"<path d="{d}" fill="hsl({hue},70%,50%)"/>"#);
-        }
+        let hue = (i * 360 / n.max(1)) as f64;
+        let stroke = (o.kind == Primitive::Line).then(|| (scale / 8.0 * 1e4).round() as i64);
+        let rgb = hsl(hue, 0.7, if stroke.is_some() { 0.4 } else { 0.5 });
+        shapes.push(Shape { segs, rgb, stroke });
     }
-    s.push_str("</svg>\n");
-    s
+    Drawing {
+        size: o.size,
+        view_box: 100.0,
+        digits: 4,
+        comment: format!(
+            "vgpu-bench generate: {n} {} primitives, thesis layout ({g} x {g} grid for {})",
+            o.kind.name(),
+            o.count
+        ),
+        shapes,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fixed_points_round_as_float_formatting_does() {
-        let mut rng = SplitMix64::new(3);
-        for _ in 0..10_000 {
-            let v = (unit(&mut rng) - 0.5) * 2000.0;
-            let text = Fixed::<3>(v, -v / 7.0).to_string();
-            let (a, b) = text.split_once(' ').expect("two numbers");
-            for (t, want) in [(a, v), (b, -v / 7.0)] {
-                assert_eq!(t.split_once('.').map(|(_, d)| d.len()), Some(3), "{t}");
-                assert!(
-                    (t.parse::<f64>().unwrap() - want).abs() <= 0.0005 + 1e-9,
-                    "{t} {want}"
-                );
-            }
-        }
-        assert_eq!(Fixed::<4>(-0.00004, 12.5).to_string(), "0.0000 12.5000");
-        assert_eq!(Fixed::<3>(-1.25, 0.0625).to_string(), "-1.250 0.063");
-    }
 
     #[test]
     fn deterministic_for_a_seed_and_counts_primitives() {

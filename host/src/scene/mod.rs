@@ -10,6 +10,7 @@ pub mod profile;
 use crate::scene::lower::{tiny_skia_identity, Lowerer};
 
 pub mod generate;
+mod drawn;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -132,10 +133,25 @@ pub fn fill_missing_generics(db: &mut usvg::fontdb::Database) {
 pub struct LoadedScene {
     /// The scene in ABI form.
     pub scene: api::Scene,
-    /// Time to parse the SVG with usvg, in nanoseconds.
-    pub parse_ns: u64,
+    /// Time to parse the SVG with usvg, in nanoseconds (none for a generated scene, built
+    /// straight as a display list).
+    pub parse_ns: Option<u64>,
     /// Time to lower the usvg tree to the display list, in nanoseconds.
-    pub lower_ns: u64,
+    pub lower_ns: Option<u64>,
+}
+
+/// A generated scene, built straight as its display list (the scene its SVG text at `path`
+/// would load as, without its `svg`): no parse or lowering time.
+pub fn generated_scene(
+    o: &generate::GenerateOptions,
+    path: &Path,
+    extra_roots: &[PathBuf],
+) -> LoadedScene {
+    LoadedScene {
+        scene: drawn::scene(&generate::drawing(o), path, extra_roots),
+        parse_ns: None,
+        lower_ns: None,
+    }
 }
 
 /// Decompresses gzip data, refusing more than [`MAX_DECOMPRESSED_BYTES`] (a gzip bomb).
@@ -192,7 +208,20 @@ pub fn load_with(
     if len > MAX_FILE_BYTES {
         return Err(SceneError::TooLarge(len));
     }
-    let mut data = std::fs::read(path)?;
+    load_data(path, std::fs::read(path)?, fontdb, extra_roots)
+}
+
+/// [`load_with`] on `data`, the contents of the file at `path` (already in memory: a
+/// generated scene is parsed as it is written, not read back).
+pub fn load_data(
+    path: &Path,
+    mut data: Vec<u8>,
+    fontdb: &Arc<usvg::fontdb::Database>,
+    extra_roots: &[PathBuf],
+) -> Result<LoadedScene, SceneError> {
+    if data.len() as u64 > MAX_FILE_BYTES {
+        return Err(SceneError::TooLarge(data.len() as u64));
+    }
     if data.starts_with(&[0x1f, 0x8b]) {
         data = gunzip(&data)?;
     }
@@ -249,8 +278,8 @@ pub fn load_with(
     };
     Ok(LoadedScene {
         scene,
-        parse_ns,
-        lower_ns,
+        parse_ns: Some(parse_ns),
+        lower_ns: Some(lower_ns),
     })
 }
 

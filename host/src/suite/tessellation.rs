@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use crate::run::plan;
@@ -52,7 +52,6 @@ pub(crate) fn generated_scenes(
     scene_args: &SceneArgs,
     scenes: &mut Vec<plan::SceneEntry>,
 ) -> Result<Vec<usize>> {
-    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut todo = vec![];
     for &(kind, layout) in kinds {
         let mut seen = std::collections::BTreeSet::new();
@@ -65,29 +64,33 @@ pub(crate) fn generated_scenes(
             todo.push((kind, drawn, layout));
         }
     }
-    // Writing and parsing the files times nothing: on every core, each file parsed as soon as
-    // it is written, the largest first so that no core is left with one at the end. (A
-    // generated scene's parse and lowering times are thus measured beside one other parse;
-    // the scaling suite times the tessellator's call, not these.)
+    // Built straight as display lists (see scene::drawn), on every core, the largest first so
+    // that no core is left with one at the end: no SVG text is written or parsed, so their rows
+    // have no parse or lowering time. `host generate` writes any of them as SVG.
     let mut order: Vec<usize> = (0..todo.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(todo[i].1));
     let options = scene_args.options();
-    let fontdb = crate::scene::font_database(&options);
     let done = crate::analyze::par_map(&order, |&i| {
         let (kind, drawn, layout) = todo[i];
         let label = plan::primitive_label(kind, layout);
-        let path = dir.join(format!("{label}-{drawn}.svg"));
+        let file = format!("{label}-{drawn}.svg");
+        let path = dir.join(&file);
         let generate = GenerateOptions {
             layout,
             ..GenerateOptions::new(kind, drawn, seed)
         };
-        std::fs::write(&path, generate::generate(&generate))
-            .with_context(|| format!("cannot write {}", path.display()))?;
-        let name = format!(
-            "{}/{label}-{drawn}.svg",
-            dir.file_name().unwrap_or_default().to_string_lossy(),
-        );
-        anyhow::Ok((i, plan::load_one(&name, &path, &fontdb, &options)))
+        let scene = crate::scene::generated_scene(&generate, &path, &options.resource_roots);
+        let entry = plan::SceneEntry {
+            name: format!(
+                "{}/{file}",
+                dir.file_name().unwrap_or_default().to_string_lossy(),
+            ),
+            path,
+            loaded: Ok(scene),
+            generated: None,
+            size: None,
+        };
+        anyhow::Ok((i, entry))
     });
     // Back in the order of `todo`: each series climbs from its smallest count.
     let mut done = done.into_iter().collect::<Result<Vec<_>>>()?;

@@ -88,7 +88,7 @@ pub struct Runner<'a> {
     scenes: &'a [SceneEntry],
     options: RunOptions,
     scene_dir: tempfile::TempDir,
-    scene_files: HashMap<usize, PathBuf>,
+    scene_files: HashMap<(usize, bool), PathBuf>,
     workers: HashMap<usize, Worker>,
     references: crate::run::reference::References,
     /// The run's monitors, between jobs.
@@ -180,23 +180,31 @@ impl<'a> Runner<'a> {
         })
     }
 
-    /// The lowered scene as a file for workers (written once per scene).
-    fn scene_file(&mut self, index: usize) -> Result<PathBuf, String> {
-        if let Some(p) = self.scene_files.get(&index) {
+    /// The lowered scene as a file for workers (written once per scene and kind). A
+    /// tessellator works from the display list alone, so its file leaves the SVG source out:
+    /// the scaling suite's scenes are megabytes of SVG each.
+    fn scene_file(&mut self, index: usize, with_svg: bool) -> Result<PathBuf, String> {
+        if let Some(p) = self.scene_files.get(&(index, with_svg)) {
             return Ok(p.clone());
         }
         let loaded = self.scenes[index]
             .loaded
             .as_ref()
             .map_err(|e| e.to_string())?;
-        let path = self.scene_dir.path().join(format!("{index}.bin"));
+        let suffix = if with_svg { "" } else { "-display-list" };
+        let path = self.scene_dir.path().join(format!("{index}{suffix}.bin"));
         let write = || -> std::io::Result<()> {
             let mut w = BufWriter::new(File::create(&path)?);
-            bincode::serialize_into(&mut w, &loaded.scene).map_err(std::io::Error::other)?;
+            let written = if with_svg {
+                bincode::serialize_into(&mut w, &loaded.scene)
+            } else {
+                bincode::serialize_into(&mut w, &loaded.scene.without_svg())
+            };
+            written.map_err(std::io::Error::other)?;
             w.flush()
         };
         write().map_err(|e| format!("cannot write scene for worker: {e}"))?;
-        self.scene_files.insert(index, path.clone());
+        self.scene_files.insert((index, with_svg), path.clone());
         Ok(path)
     }
 
@@ -322,7 +330,7 @@ impl<'a> Runner<'a> {
 
     fn execute(&mut self, job: &Job) -> Result<Samples, Lost> {
         let scene_file = self
-            .scene_file(job.scene)
+            .scene_file(job.scene, matches!(job.kind, JobKind::Render))
             .map_err(|m| Lost::Failed(Status::Error(m), Stage::Load))?;
         let request = match job.kind {
             JobKind::Render => {
@@ -649,8 +657,8 @@ impl<'a> Runner<'a> {
                 self.audit(job, &mut row, reporter);
             }
             if let Ok(s) = &self.scenes[job.scene].loaded {
-                row.parse_ns = Some(s.parse_ns);
-                row.lower_ns = Some(s.lower_ns);
+                row.parse_ns = s.parse_ns;
+                row.lower_ns = s.lower_ns;
             }
             row.wall_ns = Some(started.elapsed().as_nanos() as u64);
             if let Some((samples, missed, failures)) = self.last_monitor.take() {
