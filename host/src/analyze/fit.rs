@@ -121,7 +121,7 @@ pub struct ScalingFit {
 
 /// Fits time against primitive count per (plugin, primitive) for the low series (n <= 1000),
 /// the high series (n >= 1000) and all points, and time against output triangles and vertices
-/// over all.
+/// over the points that made some.
 pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
     let mut keys: Vec<(String, String)> = points
         .iter()
@@ -158,16 +158,18 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
             }
         }
         for x in ["triangles", "vertices"] {
-            let pts: Vec<(f64, f64)> = usable(of.iter().copied())
+            let units = |p: &ScalingPoint| {
+                if x == "triangles" {
+                    p.triangles
+                } else {
+                    p.vertices
+                }
+            };
+            // A call that made none has no cost per triangle: the thesis' quads at 99,856
+            // flatten to one segment each at tolerance 0.1, zero area, no triangles.
+            let pts: Vec<(f64, f64)> = usable(of.iter().copied().filter(|p| units(p) > 0))
                 .iter()
-                .map(|p| {
-                    let units = if x == "triangles" {
-                        p.triangles
-                    } else {
-                        p.vertices
-                    };
-                    (units as f64, p.median_ms)
-                })
+                .map(|p| (units(p) as f64, p.median_ms))
                 .collect();
             if let Some(fit) = fit_line(&pts) {
                 out.push(ScalingFit {
@@ -234,5 +236,42 @@ mod tests {
         assert!((t975(1000) - 1.962).abs() < 0.001);
         assert!(fit_line(&[(1.0, 1.0), (2.0, 2.0)]).is_none());
         assert!(fit_line(&[(1.0, 1.0), (1.0, 2.0), (1.0, 3.0)]).is_none());
+    }
+
+    #[test]
+    fn a_point_without_triangles_stays_out_of_the_per_triangle_fit_only() {
+        // 10 us per triangle, two triangles per primitive; the largest call made none.
+        let mut points: Vec<ScalingPoint> = [10, 100, 1000, 10_000]
+            .iter()
+            .map(|&n| ScalingPoint {
+                plugin: "p".into(),
+                primitive: "quad".into(),
+                n,
+                triangles: 2 * n,
+                vertices: 4 * n,
+                median_ms: 0.02 * n as f64,
+                noisy: false,
+            })
+            .collect();
+        points.push(ScalingPoint {
+            triangles: 0,
+            median_ms: 0.01 * 100_000.0,
+            ..points[0].clone()
+        });
+        points[4].n = 100_000;
+        points[4].vertices = 200_000;
+        let fits = scaling_fits(&points);
+        let by = |series: &str, x: &str| {
+            fits.iter()
+                .find(|f| f.series == series && f.x == x)
+                .map(|f| f.fit.clone())
+                .unwrap()
+        };
+        let tri = by("all", "triangles");
+        assert!((tri.slope * 1e3 - 10.0).abs() < 1e-6, "{tri:?}");
+        assert!(tri.r2 > 0.999_999);
+        // The point is still a point of time against count and vertices.
+        assert_eq!(by("all", "primitives").n, 5);
+        assert_eq!(by("all", "vertices").n, 5);
     }
 }
