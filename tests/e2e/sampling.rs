@@ -112,6 +112,119 @@ fn a_busy_machine_flags_its_rows_noisy_and_compare_does_not_judge_them() {
 }
 
 #[test]
+fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_path_buf();
+    // Busy loops beside the first pass, stopped once its last row is written, so that the
+    // second measurement may be clean (or noisy again: both are recorded).
+    let cores = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let mut loops: Vec<std::process::Child> = (0..cores)
+        .map(|_| {
+            std::process::Command::new("sh")
+                .args(["-c", "while :; do :; done"])
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    let runner = std::thread::spawn(move || {
+        let args = [
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--suite",
+            "sweep",
+            "--assets",
+            "assets/shapes.svg",
+            "--assets",
+            "assets/strokes.svg",
+            "--size",
+            "128",
+            "--remeasure-noisy",
+            "--out",
+            dir.to_str().unwrap(),
+        ];
+        host(&args, None)
+    });
+    // 2 render jobs and 4 sweep jobs, 2 of them the render rows reused.
+    let first_pass = 6;
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(120);
+    while std::time::Instant::now() < deadline && !runner.is_finished() {
+        let lines = crate::support::run_dirs(out.path())
+            .first()
+            .and_then(|d| std::fs::read_to_string(d.join("measurements.jsonl")).ok())
+            .map_or(0, |t| t.lines().count());
+        if lines >= first_pass {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    for l in &mut loops {
+        let _ = l.kill();
+        let _ = l.wait();
+    }
+    runner.join().unwrap().ok();
+    let lines = rows(&only_run_dir(out.path()));
+    let mut by_job: std::collections::BTreeMap<u64, Vec<&serde_json::Value>> = Default::default();
+    for r in &lines {
+        by_job
+            .entry(r["job"].as_u64().unwrap())
+            .or_default()
+            .push(r);
+    }
+    assert_eq!(by_job.len(), first_pass, "{lines:?}");
+    let again: Vec<_> = by_job.values().filter(|v| v.len() > 1).collect();
+    assert!(!again.is_empty(), "no row saw the busy loops: {lines:?}");
+    for rows in again {
+        let (first, last) = (rows[0], rows[rows.len() - 1]);
+        assert!(
+            first["noisy"].is_string(),
+            "only noisy jobs run again: {first}"
+        );
+        let note = last["remeasured"].as_str().unwrap();
+        if note.starts_with("second measurement") {
+            assert!(last["noisy"].is_null(), "{last}");
+            assert!(note.contains(first["noisy"].as_str().unwrap()), "{note}");
+        } else {
+            assert!(note.starts_with("measured again"), "{note}");
+            assert_eq!(
+                last["wet_ns"], first["wet_ns"],
+                "the first measurement stands"
+            );
+        }
+    }
+    // Readers keep the last row of each job: compare sees each job once.
+    let d = only_run_dir(out.path());
+    let c = host(
+        &[
+            "compare",
+            d.to_str().unwrap(),
+            d.to_str().unwrap(),
+            "--json",
+        ],
+        None,
+    );
+    let v: serde_json::Value = serde_json::from_str(&c.ok()).unwrap();
+    let timings = v["timings"].as_array().unwrap();
+    let pairs: std::collections::BTreeSet<(String, String)> = timings
+        .iter()
+        .map(|t| (t["job"].to_string(), t["metric"].to_string()))
+        .collect();
+    assert_eq!(
+        pairs.len(),
+        timings.len(),
+        "a job compared twice: {timings:?}"
+    );
+    assert!(
+        timings
+            .iter()
+            .all(|t| t["verdict"] == "unchanged" || t["verdict"] == "noisy"),
+        "a run against itself: {timings:?}"
+    );
+}
+
+#[test]
 fn the_sweeps_default_point_is_the_render_row_measured_once() {
     let out = tempfile::tempdir().unwrap();
     host(

@@ -400,6 +400,10 @@ pub struct Row {
     /// What the machine did during the job (load, other processes, steal).
     #[serde(default)]
     pub interference: Option<crate::measure::records::Interference>,
+    /// Measured twice (`--remeasure-noisy`): what the first measurement was flagged with, and
+    /// whether this row is the second (clean) one or the first (the second was noisy too).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub remeasured: Option<String>,
     /// A hash of the last frame's pixels (sweeps see settings that render the same).
     #[serde(default)]
     pub frame_hash: Option<String>,
@@ -552,6 +556,7 @@ impl Row {
             sampling: None,
             noisy: None,
             interference: None,
+            remeasured: None,
             frame_hash: None,
             wall_ns: None,
             origin: None,

@@ -23,6 +23,10 @@ pub struct FileReporter {
     frames: Option<csv::Writer<File>>,
     /// The first write error, if any: reported once at the end.
     pub error: Option<String>,
+    /// Jobs whose rows were written, and whether one was written twice (measured again:
+    /// `frames.csv` is then rebuilt from the final rows at the end).
+    written: std::collections::HashSet<crate::run::protocol::JobId>,
+    rewritten: bool,
 }
 
 impl FileReporter {
@@ -51,6 +55,8 @@ impl FileReporter {
             jsonl,
             frames: None,
             error: None,
+            written: done.iter().map(|r| r.label.job).collect(),
+            rewritten: false,
         };
         for row in done {
             me.write_frames(row)?;
@@ -83,7 +89,24 @@ impl FileReporter {
         Ok(())
     }
 
+    /// `frames.csv` again from the final rows.
+    fn rebuild_frames(&mut self, rows: &[Row]) -> std::io::Result<()> {
+        self.frames = None;
+        match std::fs::remove_file(self.run_dir.join("frames.csv")) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+            _ => {}
+        }
+        for row in rows {
+            self.write_frames(row)?;
+        }
+        match &mut self.frames {
+            Some(f) => f.flush(),
+            None => Ok(()),
+        }
+    }
+
     fn write_row(&mut self, row: &Row) -> std::io::Result<()> {
+        self.rewritten |= !self.written.insert(row.label.job);
         serde_json::to_writer(&mut self.jsonl, row)?;
         self.jsonl.write_all(b"\n")?;
         self.jsonl.flush()?;
@@ -254,6 +277,10 @@ impl Reporter for FileReporter {
                 self.note(r);
             }
             Event::RunFinished { rows, .. } => {
+                if self.rewritten {
+                    let r = self.rebuild_frames(rows);
+                    self.note(r);
+                }
                 let r = write_summary_csv(&self.run_dir.join("summary.csv"), rows);
                 self.note(r);
                 let r = write_worst_diffs(&self.run_dir, rows, 3);

@@ -169,7 +169,8 @@ impl RunInfo {
     }
 }
 
-/// The complete rows of a `measurements.jsonl`. A torn last line (the host was killed while
+/// The complete rows of a `measurements.jsonl`, the last line of each job in the place of its
+/// first (a job measured again has two). A torn last line (the host was killed while
 /// writing it: no newline yet) is cut off the file, so that appending continues from a clean
 /// end. A complete line that is not a row is an error, and the file is left as it is.
 pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
@@ -199,7 +200,30 @@ pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
             .open(path)?
             .set_len(start as u64)?;
     }
-    Ok(rows)
+    Ok(last_per_job(rows))
+}
+
+/// A later line for a job replaces an earlier one (a job measured again,
+/// `--remeasure-noisy`), in the earlier one's place.
+fn last_per_job(rows: Vec<Row>) -> Vec<Row> {
+    let mut last = std::collections::HashMap::new();
+    for (i, r) in rows.iter().enumerate() {
+        last.insert(r.label.job, i);
+    }
+    if last.len() == rows.len() {
+        return rows;
+    }
+    let mut rows: Vec<Option<Row>> = rows.into_iter().map(Some).collect();
+    let mut out = Vec::with_capacity(last.len());
+    for i in 0..rows.len() {
+        let Some(job) = rows[i].as_ref().map(|r| r.label.job) else {
+            continue;
+        };
+        if let Some(j) = last.remove(&job) {
+            out.push(rows[j].take().expect("each job's last row is taken once"));
+        }
+    }
+    out
 }
 
 /// The version of every JSON document the host writes (`run.json`, `--json` output): raised
@@ -329,4 +353,33 @@ pub struct HostCost {
     pub resvg_worker_ratio: Option<f64>,
     /// The scene of that ratio.
     pub scene: Option<String>,
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::measure::{JobLabel, Row, Status, Suite};
+
+    #[test]
+    fn a_later_line_for_a_job_replaces_the_earlier_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("measurements.jsonl");
+        let row = |job: u64, status: &str| {
+            let label = JobLabel::for_test(job, "p", "s.svg", Suite::Render);
+            let mut r = Row::failed(label, &Status::Error(status.into()), None);
+            r.remeasured = (status == "again").then(|| "second measurement".into());
+            serde_json::to_string(&r).unwrap()
+        };
+        let text = [
+            row(1, "first"),
+            row(2, "only"),
+            row(1, "again"),
+            row(3, "only"),
+        ]
+        .join("\n");
+        std::fs::write(&path, text + "\n").unwrap();
+        let rows = super::read_rows(&path).unwrap();
+        let jobs: Vec<u64> = rows.iter().map(|r| r.label.job.0).collect();
+        assert_eq!(jobs, [1, 2, 3], "one row per job, where its first line was");
+        assert_eq!(rows[0].remeasured.as_deref(), Some("second measurement"));
+    }
 }

@@ -93,7 +93,12 @@ pub fn job_line(r: &Row, done: usize, total: usize) -> String {
     } else {
         short(&r.status)
     };
-    format!("[{done}/{total}] {what}: {status}{figure}")
+    let again = match r.remeasured.as_deref() {
+        Some(n) if n.starts_with("second") => " (measured again: clean)",
+        Some(_) => " (measured again: noisy again, the first stands)",
+        None => "",
+    };
+    format!("[{done}/{total}] {what}: {status}{figure}{again}")
 }
 
 /// The run's summary, one line per scene: the fastest renderer whose frame is right by its

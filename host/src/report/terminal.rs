@@ -515,6 +515,15 @@ impl Reporter for TerminalReporter {
                 self.total = *jobs;
                 self.bar.set_length(*jobs as u64)
             }
+            Event::Remeasuring { jobs } => {
+                self.total += jobs;
+                self.bar.set_length(self.total as u64);
+                self.bar.suspend(|| {
+                    crate::errln!(
+                        "host: measuring the noisy jobs once more (--remeasure-noisy): {jobs} rows"
+                    )
+                });
+            }
             Event::JobStarted { title, .. } => self.bar.set_message(title.clone()),
             Event::JobFinished { row } => {
                 self.done += 1;

@@ -22,6 +22,11 @@ pub enum Event<'a> {
         /// `plugin / scene`.
         title: String,
     },
+    /// The jobs flagged `noisy` are measured once more (`--remeasure-noisy`).
+    Remeasuring {
+        /// How many rows will be reported again: the noisy jobs' and the rows reusing them.
+        jobs: usize,
+    },
     /// A job's monitors were sampled (sent just before its `JobFinished`).
     Monitored {
         /// The job's row.

@@ -94,6 +94,10 @@ pub struct RunArgs {
     /// Milliseconds after which a tessellation job stops sampling (it takes at least 5).
     #[arg(long, default_value_t = 300, value_parser = clap::value_parser!(u64).range(1..))]
     pub tess_budget_ms: u64,
+    /// Measure each job flagged `noisy` once more at the end of the run: a clean second
+    /// measurement replaces the first (its row says `remeasured`), a noisy one leaves it.
+    #[arg(long)]
+    pub remeasure_noisy: bool,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
     /// job's round trip through a worker, resvg in-process vs worker on the tiger).
     #[arg(long, env = "VGPU_NO_HOST_COST", value_parser = clap::builder::BoolishValueParser::new())]
@@ -546,6 +550,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
             args.precision.max(0.0)
         },
         scaling_call_ms: args.scaling_call_ms.max(0.0),
+        remeasure_noisy: args.remeasure_noisy,
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {

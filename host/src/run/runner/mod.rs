@@ -2,6 +2,8 @@
 //! turns deaths into statuses, restarts workers, and reports every row as it is final.
 
 mod audit;
+mod job;
+mod remeasure;
 mod handle;
 
 pub use audit::frame_hash;
@@ -52,6 +54,8 @@ pub struct RunOptions {
     /// A scaling series stops climbing after the first count whose median call took longer
     /// than this many milliseconds; its larger counts are recorded `skipped` (0: no cap).
     pub scaling_call_ms: f64,
+    /// Whether each job flagged `noisy` is measured once more at the end of the run.
+    pub remeasure_noisy: bool,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
@@ -123,6 +127,7 @@ impl RunOptions {
             tess_budget_ms: 0,
             tess_target_ci: 0.0,
             scaling_call_ms: 0.0,
+            remeasure_noisy: false,
             accuracy: false,
             scene_options: crate::scene::SceneOptions::default(),
             monitors: vec![],
@@ -584,95 +589,18 @@ impl<'a> Runner<'a> {
                 ))
             });
             let settled = job.settled.clone().or(over_cap).or(software_skip);
-            let started = std::time::Instant::now();
-            let mut row = match &settled {
-                Some(status) => Row::failed(job.label.clone(), status, None),
-                None => match self.execute(job) {
-                    Ok(Samples::Render(mut samples)) => {
-                        let image = samples.image.take().map(|p| {
-                            p.strip_prefix(&run_dir)
-                                .unwrap_or(&p)
-                                .to_string_lossy()
-                                .into_owned()
-                        });
-                        let mut row = Row::measured(job.label.clone(), samples, image);
-                        if self.options.accuracy {
-                            row.accuracy = self.accuracy(job, &mut row);
-                        }
-                        row
-                    }
-                    Ok(Samples::Tessellate(samples)) => {
-                        let scene = match job.kind {
-                            JobKind::Tessellate {
-                                measure_error: true,
-                            } => self.scenes[job.scene]
-                                .loaded
-                                .as_ref()
-                                .ok()
-                                .map(|l| &l.scene),
-                            _ => None,
-                        };
-                        Row::tessellated(job.label.clone(), samples, scene)
-                    }
-                    Err(Lost::Failed(status, stage)) => {
-                        let status = self.sandbox_denial(job, status, reporter);
-                        Row::failed(job.label.clone(), &status, Some(stage))
-                    }
-                    Err(Lost::Interrupted) => {
-                        interrupted = true;
-                        break;
-                    }
-                    Err(Lost::Died(status, stage)) => {
-                        let status = self.sandbox_denial(job, status, reporter);
-                        reporter.event(&Event::WorkerLost {
-                            plugin: &job.label.plugin,
-                            reason: format!(
-                                "{status} (job {}, {})",
-                                job.label.job, job.label.scene
-                            ),
-                        });
-                        Row::failed(job.label.clone(), &status, stage)
-                    }
-                },
+            let Some(row) = self.measure(job, settled.as_ref(), reporter) else {
+                interrupted = true;
+                break;
             };
             if settled.is_none() {
                 self.note_scaling_cap(&row, &mut capped);
-                if let Some((before, after)) = self.noise.take() {
-                    // Other processes busy in a job that ended under a second ago.
-                    let busy_before = self
-                        .busy_at
-                        .is_some_and(|t| t.elapsed() < std::time::Duration::from_secs(1));
-                    let (interference, why, busy) = crate::run::noise::judge(
-                        &before,
-                        &after,
-                        &row.frames_ns,
-                        busy_before,
-                        crate::run::noise::speed_baseline(after.speed),
-                    );
-                    // Kept busy by others (measurably, or short and busy after a busy job).
-                    self.busy_at = busy.then(Instant::now);
-                    row.interference = Some(interference);
-                    row.noisy = why;
-                }
-                self.audit(job, &mut row, reporter);
-            }
-            if let Ok(s) = &self.scenes[job.scene].loaded {
-                row.parse_ns = s.parse_ns;
-                row.lower_ns = s.lower_ns;
-            }
-            row.wall_ns = Some(started.elapsed().as_nanos() as u64);
-            if let Some((samples, missed, failures)) = self.last_monitor.take() {
-                for f in &failures {
-                    reporter.event(&Event::MonitorStopped { message: f });
-                }
-                row.monitor = Some(crate::run::monitor::summarize(&samples, missed, &failures));
-                reporter.event(&Event::Monitored {
-                    row: &row,
-                    samples: &samples,
-                });
             }
             reporter.event(&Event::JobFinished { row: &row });
             rows.push(row);
+        }
+        if self.options.remeasure_noisy && !interrupted {
+            interrupted = self.remeasure(jobs, &mut rows, reporter);
         }
         for (_, mut w) in self.workers.drain() {
             let _ = w.send(&Request::Exit);

@@ -1,0 +1,82 @@
+//! `--remeasure-noisy`: each job flagged `noisy` measured once more at the end of the run.
+//! A clean second measurement replaces the first (and the rows that reuse it, such as the
+//! sweep's default point); a noisy one leaves the first standing. Either way the row says so
+//! in `remeasured`, and `measurements.jsonl` gets the final row as a later line for the job.
+
+use super::Runner;
+use crate::measure::Row;
+use crate::run::event::{Event, Reporter};
+use crate::run::plan::Job;
+use std::sync::atomic::Ordering;
+
+impl Runner<'_> {
+    /// Re-measures the noisy rows among `rows`; `true` when the run was interrupted.
+    pub(super) fn remeasure(
+        &mut self,
+        jobs: &[Job],
+        rows: &mut [Row],
+        reporter: &mut dyn Reporter,
+    ) -> bool {
+        let noisy: Vec<usize> = (0..rows.len())
+            .filter(|&i| {
+                let r = &rows[i];
+                r.noisy.is_some() && r.is_ok() && !r.device.contains_key("measured_as")
+            })
+            .collect();
+        if noisy.is_empty() {
+            return false;
+        }
+        // Each finished row is reported again: the noisy ones and the rows reusing them.
+        let reusing = |i: usize| {
+            jobs.iter()
+                .filter(|j| j.same_as == Some(rows[i].label.job))
+                .count()
+        };
+        let reported = noisy.iter().map(|&i| 1 + reusing(i)).sum();
+        reporter.event(&Event::Remeasuring { jobs: reported });
+        for i in noisy {
+            if self.options.interrupt.load(Ordering::SeqCst) {
+                return true;
+            }
+            let id = rows[i].label.job;
+            let Some(job) = jobs.iter().find(|j| j.label.job == id) else {
+                continue;
+            };
+            reporter.event(&Event::JobStarted {
+                job: id,
+                title: format!("{} / {} (again)", job.label.plugin, job.label.scene),
+            });
+            let Some(mut again) = self.measure(job, None, reporter) else {
+                return true;
+            };
+            let first = rows[i].noisy.clone().unwrap_or_default();
+            if again.is_ok() && again.noisy.is_none() {
+                again.remeasured =
+                    Some(format!("second measurement; the first was noisy: {first}"));
+                rows[i] = again;
+            } else {
+                let why = again
+                    .noisy
+                    .clone()
+                    .unwrap_or_else(|| format!("it ended {}", again.status));
+                rows[i].remeasured = Some(format!("measured again, which was no better: {why}"));
+            }
+            reporter.event(&Event::JobFinished { row: &rows[i] });
+            // Rows that reuse this one (the sweep's default point) take the final measurement.
+            for reuser in jobs.iter().filter(|j| j.same_as == Some(id)) {
+                let Some(k) = rows.iter().position(|r| r.label.job == reuser.label.job) else {
+                    continue;
+                };
+                let mut row = rows[i].clone();
+                row.label = reuser.label.clone();
+                row.device.insert(
+                    "measured_as".into(),
+                    format!("job {} ({} suite)", id, rows[i].label.suite),
+                );
+                reporter.event(&Event::JobFinished { row: &row });
+                rows[k] = row;
+            }
+        }
+        false
+    }
+}
