@@ -225,6 +225,109 @@ fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
 }
 
 #[test]
+fn sittings_measure_every_job_again_and_compare_joins_runs_as_sittings() {
+    let out = tempfile::tempdir().unwrap();
+    let rows_of = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--plugin",
+            "resvg",
+            "--plugin",
+            "lyon",
+            "--suite",
+            "render",
+            "--suite",
+            "sweep",
+            "--suite",
+            "tessellate",
+            "--assets",
+            "assets/shapes.svg",
+            "--size",
+            "96",
+            "--out",
+            out.path().to_str().unwrap(),
+        ];
+        args.extend(extra);
+        host(&args, None).ok();
+        let newest = crate::support::run_dirs(out.path())
+            .into_iter()
+            .max()
+            .unwrap();
+        (newest.clone(), rows(&newest))
+    };
+    let (two, lines) = rows_of(&["--sittings", "2"]);
+    let mut last = std::collections::BTreeMap::new();
+    for r in &lines {
+        last.insert(r["job"].as_u64().unwrap(), r.clone());
+    }
+    // resvg: render, sweep on (the render row reused), sweep off; lyon: tessellate.
+    assert_eq!(last.len(), 4, "{lines:?}");
+    for r in last.values() {
+        let s = &r["sittings"];
+        let (est, medians) = if r["suite"] == "tessellate" {
+            (&r["tessellate_ns"], &s["tessellate_ns"])
+        } else {
+            (&r["wet_ns"], &s["wet_ns"])
+        };
+        if r["noisy"].is_string() || s.is_null() {
+            continue; // a noisy sitting beside a clean one is left out
+        }
+        let m: Vec<f64> = medians
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(m.len(), 2, "{r}");
+        let (lo, hi) = (
+            est["median_ci_low"].as_f64().unwrap(),
+            est["median_ci_high"].as_f64().unwrap(),
+        );
+        assert!(
+            m.iter().all(|&x| lo <= x && x <= hi),
+            "the interval spans both sittings: {r}"
+        );
+    }
+    let reused = last
+        .values()
+        .find(|r| r["suite"] == "sweep" && r["setting"] == "anti_alias=on")
+        .unwrap();
+    let render = last.values().find(|r| r["suite"] == "render").unwrap();
+    assert_eq!(
+        reused["wet_ns"], render["wet_ns"],
+        "the sweep's default point takes the merged row"
+    );
+    // Two runs of each side joined: a run against runs of the same command.
+    let (one, _) = rows_of(&[]);
+    let c = host(
+        &[
+            "compare",
+            one.to_str().unwrap(),
+            two.to_str().unwrap(),
+            "--also-old",
+            one.to_str().unwrap(),
+            "--also-new",
+            two.to_str().unwrap(),
+            "--json",
+        ],
+        None,
+    );
+    let v: serde_json::Value = serde_json::from_str(&c.ok()).unwrap();
+    let timings = v["timings"].as_array().unwrap();
+    assert!(!timings.is_empty());
+    for t in timings {
+        let (lo, hi) = (
+            t["ratio_ci_low"].as_f64().unwrap(),
+            t["ratio_ci_high"].as_f64().unwrap(),
+        );
+        assert!(
+            lo <= t["ratio"].as_f64().unwrap() && t["ratio"].as_f64().unwrap() <= hi,
+            "{t}"
+        );
+    }
+}
+
+#[test]
 fn the_sweeps_default_point_is_the_render_row_measured_once() {
     let out = tempfile::tempdir().unwrap();
     host(

@@ -22,8 +22,18 @@ pub(crate) fn parse_fraction(s: &str) -> Result<f64, String> {
 pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> {
     let old = crate::report::resolve_run(&args.old, &args.results)?;
     let new = crate::report::resolve_run(&args.new, &args.results)?;
-    let (old_rows, old_info) = crate::report::compare::read_run(&old)?;
-    let (new_rows, new_info) = crate::report::compare::read_run(&new)?;
+    let (mut old_rows, old_info) = crate::report::compare::read_run(&old)?;
+    let (mut new_rows, new_info) = crate::report::compare::read_run(&new)?;
+    for (rows, also) in [
+        (&mut old_rows, &args.also_old),
+        (&mut new_rows, &args.also_new),
+    ] {
+        for dir in also {
+            let dir = crate::report::resolve_run(dir, &args.results)?;
+            let (more, _) = crate::report::compare::read_run(&dir)?;
+            crate::report::compare::join_sittings(rows, more);
+        }
+    }
     let caveats = crate::report::compare::caveats(&old_info, &new_info);
     let th = crate::report::compare::Thresholds {
         time: args.threshold,

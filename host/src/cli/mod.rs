@@ -106,6 +106,14 @@ pub struct CompareArgs {
     pub old: PathBuf,
     /// The run folder to judge against it (a folder, or a run's name in `--results`).
     pub new: PathBuf,
+    /// Another run of the baseline, the same command at another time (repeatable): its rows
+    /// join OLD's as sittings (see `host run --sittings`), so that intervals span what
+    /// repeats between runs.
+    #[arg(long, value_name = "RUN")]
+    pub also_old: Vec<PathBuf>,
+    /// Another run of the judged side, as `--also-old` (repeatable).
+    #[arg(long, value_name = "RUN")]
+    pub also_new: Vec<PathBuf>,
     /// Relative change of a median that counts: `5%` or `0.05`.
     #[arg(long, default_value = "5%", value_parser = parse_fraction)]
     pub threshold: f64,

@@ -1,6 +1,7 @@
 //! Measurement rows: a job's raw samples (or its failure) become one [`Row`] with estimates.
 
 pub mod records;
+pub mod sittings;
 #[cfg(test)]
 mod testing;
 
@@ -404,6 +405,9 @@ pub struct Row {
     /// whether this row is the second (clean) one or the first (the second was noisy too).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub remeasured: Option<String>,
+    /// Measured in several sittings (`--sittings N`): each one's medians.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sittings: Option<crate::measure::records::Sittings>,
     /// A hash of the last frame's pixels (sweeps see settings that render the same).
     #[serde(default)]
     pub frame_hash: Option<String>,
@@ -557,6 +561,7 @@ impl Row {
             noisy: None,
             interference: None,
             remeasured: None,
+            sittings: None,
             frame_hash: None,
             wall_ns: None,
             origin: None,

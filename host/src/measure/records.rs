@@ -52,3 +52,18 @@ pub struct Interference {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compute_ns: Option<f64>,
 }
+
+/// A job measured in several sittings (`--sittings N`), each a whole pass of the run apart:
+/// each sitting's medians (ns) in order, of the series it has. The row's estimates span them.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Sittings {
+    /// Wet-frame medians.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub wet_ns: Vec<f64>,
+    /// Dry-sample medians.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub dry_ns: Vec<f64>,
+    /// Tessellation-call medians.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub tessellate_ns: Vec<f64>,
+}

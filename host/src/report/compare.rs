@@ -155,7 +155,13 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
                 });
             }
         };
-        if !o.frames_ns.is_empty() && !n.frames_ns.is_empty() {
+        // Rows measured in sittings carry intervals that span them: their estimates are
+        // compared, not a bootstrap of the pooled frames (which would narrow them again).
+        if o.sittings.is_some() || n.sittings.is_some() {
+            if let (Some(a), Some(b)) = (&o.wet, &n.wet) {
+                push("wet", ratio_from_estimates(a, b), a.median, b.median);
+            }
+        } else if !o.frames_ns.is_empty() && !n.frames_ns.is_empty() {
             let f = |v: &[u64]| v.iter().map(|&x| x as f64).collect::<Vec<_>>();
             let (a, b) = (f(&o.frames_ns), f(&n.frames_ns));
             let (ow, nw) = (o.wet.as_ref(), n.wet.as_ref());
@@ -186,6 +192,17 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         }
     }
     c
+}
+
+/// Merges `more`, the rows of another run of the same command, into `rows` as later sittings
+/// of the same jobs (matched as `compare` matches them; see [`crate::measure::sittings`]).
+pub fn join_sittings(rows: &mut [Row], more: Vec<Row>) {
+    let mut by_key: BTreeMap<String, Row> = more.into_iter().map(|r| (key(&r), r)).collect();
+    for row in rows.iter_mut() {
+        if let Some(again) = by_key.remove(&key(row)) {
+            crate::measure::sittings::merge(row, again);
+        }
+    }
 }
 
 /// Reads a run folder's rows and its `run.json`.
@@ -501,4 +518,57 @@ pub fn to_json(
         "only_old": c.only_old,
         "only_new": c.only_new,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::analyze::Estimate;
+    use crate::measure::{JobLabel, Status, Suite};
+
+    fn row(wet: f64) -> Row {
+        let label = JobLabel::for_test(1, "p", "s.svg", Suite::Render);
+        let mut r = Row::failed(label, &Status::Ok, None);
+        r.wet = Some(Estimate {
+            n: 20,
+            min: wet - 2.0,
+            median: wet,
+            mean: wet,
+            p95: wet + 2.0,
+            max: wet + 3.0,
+            stddev: 1.0,
+            median_ci_low: wet - 1.0,
+            median_ci_high: wet + 1.0,
+            outliers: 0,
+        });
+        r.frames_ns = vec![wet as u64; 20];
+        r
+    }
+
+    fn verdict_of(old: [f64; 2], new: [f64; 2]) -> Verdict {
+        let (mut a, mut b) = (vec![row(old[0])], vec![row(new[0])]);
+        join_sittings(&mut a, vec![row(old[1])]);
+        join_sittings(&mut b, vec![row(new[1])]);
+        let th = Thresholds {
+            time: 0.05,
+            accuracy_pct: 0.05,
+            resamples: 200,
+            judge_noisy: false,
+        };
+        let c = compare(&a, &b, th);
+        assert_eq!(c.timings.len(), 1);
+        c.timings[0].verdict
+    }
+
+    #[test]
+    fn runs_joined_as_sittings_are_judged_on_intervals_that_span_them() {
+        // Each side's two runs differ by 4% and 6%: within what repeats, unchanged.
+        assert_eq!(
+            verdict_of([100.0, 104.0], [98.0, 104.0]),
+            Verdict::Unchanged
+        );
+        // A 30% slowdown beyond both sides' spans is still found.
+        assert_eq!(verdict_of([100.0, 104.0], [130.0, 133.0]), Verdict::Slower);
+        assert_eq!(verdict_of([130.0, 133.0], [100.0, 104.0]), Verdict::Faster);
+    }
 }

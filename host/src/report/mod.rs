@@ -204,11 +204,25 @@ pub fn read_rows(path: &Path) -> std::io::Result<Vec<Row>> {
 }
 
 /// A later line for a job replaces an earlier one (a job measured again,
-/// `--remeasure-noisy`), in the earlier one's place.
+/// `--remeasure-noisy`, `--sittings`), in the earlier one's place. The same job is the same
+/// number, plugin, scene, suite and knobs from the same machine (a merged run holds every
+/// machine's job 0).
 fn last_per_job(rows: Vec<Row>) -> Vec<Row> {
+    let same_job = |r: &Row| {
+        let l = &r.label;
+        format!(
+            "{} | {} | {} | {} | {:?} | {:?}",
+            l.job,
+            l.plugin,
+            l.scene,
+            l.suite,
+            l.knobs,
+            r.origin.as_ref().map(|o| &o.machine)
+        )
+    };
     let mut last = std::collections::HashMap::new();
     for (i, r) in rows.iter().enumerate() {
-        last.insert(r.label.job, i);
+        last.insert(same_job(r), i);
     }
     if last.len() == rows.len() {
         return rows;
@@ -216,7 +230,7 @@ fn last_per_job(rows: Vec<Row>) -> Vec<Row> {
     let mut rows: Vec<Option<Row>> = rows.into_iter().map(Some).collect();
     let mut out = Vec::with_capacity(last.len());
     for i in 0..rows.len() {
-        let Some(job) = rows[i].as_ref().map(|r| r.label.job) else {
+        let Some(job) = rows[i].as_ref().map(same_job) else {
             continue;
         };
         if let Some(j) = last.remove(&job) {
@@ -381,5 +395,18 @@ mod tests {
         let jobs: Vec<u64> = rows.iter().map(|r| r.label.job.0).collect();
         assert_eq!(jobs, [1, 2, 3], "one row per job, where its first line was");
         assert_eq!(rows[0].remeasured.as_deref(), Some("second measurement"));
+        // A merged run holds every machine's job 1: those are not one job measured twice.
+        let from = |machine: &str| {
+            let label = JobLabel::for_test(1, "p", "s.svg", Suite::Render);
+            let mut r = Row::failed(label, &Status::Ok, None);
+            r.origin = Some(crate::measure::Origin {
+                machine: machine.into(),
+                shard: "1/1".into(),
+                run: "r".into(),
+            });
+            serde_json::to_string(&r).unwrap()
+        };
+        std::fs::write(&path, [from("a"), from("b")].join("\n") + "\n").unwrap();
+        assert_eq!(super::read_rows(&path).unwrap().len(), 2);
     }
 }

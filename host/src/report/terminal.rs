@@ -515,14 +515,11 @@ impl Reporter for TerminalReporter {
                 self.total = *jobs;
                 self.bar.set_length(*jobs as u64)
             }
-            Event::Remeasuring { jobs } => {
+            Event::Remeasuring { jobs, why } => {
                 self.total += jobs;
                 self.bar.set_length(self.total as u64);
-                self.bar.suspend(|| {
-                    crate::errln!(
-                        "host: measuring the noisy jobs once more (--remeasure-noisy): {jobs} rows"
-                    )
-                });
+                self.bar
+                    .suspend(|| crate::errln!("host: measuring again ({why}): {jobs} rows"));
             }
             Event::JobStarted { title, .. } => self.bar.set_message(title.clone()),
             Event::JobFinished { row } => {

@@ -22,10 +22,13 @@ pub enum Event<'a> {
         /// `plugin / scene`.
         title: String,
     },
-    /// The jobs flagged `noisy` are measured once more (`--remeasure-noisy`).
+    /// Jobs are measured again: every timed one in another sitting (`--sittings`), or the
+    /// ones flagged `noisy` (`--remeasure-noisy`).
     Remeasuring {
-        /// How many rows will be reported again: the noisy jobs' and the rows reusing them.
+        /// How many rows will be reported again: the jobs' and the rows reusing them.
         jobs: usize,
+        /// Why: `sitting 2 of 3`, `noisy`.
+        why: String,
     },
     /// A job's monitors were sampled (sent just before its `JobFinished`).
     Monitored {

@@ -98,6 +98,11 @@ pub struct RunArgs {
     /// measurement replaces the first (its row says `remeasured`), a noisy one leaves it.
     #[arg(long)]
     pub remeasure_noisy: bool,
+    /// Measure every timed job in N sittings, each a whole pass of the run after the one
+    /// before, merged into one row whose intervals span them: what repeats across the run,
+    /// for comparing runs (`host compare`). N times the run's time.
+    #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
+    pub sittings: u32,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
     /// job's round trip through a worker, resvg in-process vs worker on the tiger).
     #[arg(long, env = "VGPU_NO_HOST_COST", value_parser = clap::builder::BoolishValueParser::new())]
@@ -551,6 +556,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         },
         scaling_call_ms: args.scaling_call_ms.max(0.0),
         remeasure_noisy: args.remeasure_noisy,
+        sittings: args.sittings,
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {

@@ -56,6 +56,8 @@ pub struct RunOptions {
     pub scaling_call_ms: f64,
     /// Whether each job flagged `noisy` is measured once more at the end of the run.
     pub remeasure_noisy: bool,
+    /// Sittings of each timed job (1: measured once), merged into one row.
+    pub sittings: u32,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
@@ -128,6 +130,7 @@ impl RunOptions {
             tess_target_ci: 0.0,
             scaling_call_ms: 0.0,
             remeasure_noisy: false,
+            sittings: 1,
             accuracy: false,
             scene_options: crate::scene::SceneOptions::default(),
             monitors: vec![],
@@ -598,6 +601,9 @@ impl<'a> Runner<'a> {
             }
             reporter.event(&Event::JobFinished { row: &row });
             rows.push(row);
+        }
+        if self.options.sittings > 1 && !interrupted {
+            interrupted = self.more_sittings(jobs, &mut rows, reporter);
         }
         if self.options.remeasure_noisy && !interrupted {
             interrupted = self.remeasure(jobs, &mut rows, reporter);

@@ -1,3 +1,7 @@
+//! Jobs measured again. `--sittings N`: every timed job measured in N sittings, each a whole
+//! pass of the run after the one before, merged into one row whose intervals span them (see
+//! [`crate::measure::sittings`]).
+//!
 //! `--remeasure-noisy`: each job flagged `noisy` measured once more at the end of the run.
 //! A clean second measurement replaces the first (and the rows that reuse it, such as the
 //! sweep's default point); a noisy one leaves the first standing. Either way the row says so
@@ -10,6 +14,53 @@ use crate::run::plan::Job;
 use std::sync::atomic::Ordering;
 
 impl Runner<'_> {
+    /// Measures every timed, measured row of `rows` in `self.options.sittings - 1` more
+    /// passes; `true` when the run was interrupted.
+    pub(super) fn more_sittings(
+        &mut self,
+        jobs: &[Job],
+        rows: &mut [Row],
+        reporter: &mut dyn Reporter,
+    ) -> bool {
+        let timed: Vec<usize> = (0..rows.len())
+            .filter(|&i| {
+                let r = &rows[i];
+                r.is_ok()
+                    && !r.device.contains_key("measured_as")
+                    && (r.wet.is_some() || r.dry.is_some() || r.tessellate.is_some())
+            })
+            .collect();
+        for sitting in 2..=self.options.sittings {
+            let reported = timed.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
+            reporter.event(&Event::Remeasuring {
+                jobs: reported,
+                why: format!("sitting {sitting} of {}", self.options.sittings),
+            });
+            for &i in &timed {
+                if self.options.interrupt.load(Ordering::SeqCst) {
+                    return true;
+                }
+                let id = rows[i].label.job;
+                let Some(job) = jobs.iter().find(|j| j.label.job == id) else {
+                    continue;
+                };
+                reporter.event(&Event::JobStarted {
+                    job: id,
+                    title: format!(
+                        "{} / {} (sitting {sitting})",
+                        job.label.plugin, job.label.scene
+                    ),
+                });
+                let Some(again) = self.measure(job, None, reporter) else {
+                    return true;
+                };
+                crate::measure::sittings::merge(&mut rows[i], again);
+                report_with_reusers(jobs, rows, i, reporter);
+            }
+        }
+        false
+    }
+
     /// Re-measures the noisy rows among `rows`; `true` when the run was interrupted.
     pub(super) fn remeasure(
         &mut self,
@@ -27,13 +78,11 @@ impl Runner<'_> {
             return false;
         }
         // Each finished row is reported again: the noisy ones and the rows reusing them.
-        let reusing = |i: usize| {
-            jobs.iter()
-                .filter(|j| j.same_as == Some(rows[i].label.job))
-                .count()
-        };
-        let reported = noisy.iter().map(|&i| 1 + reusing(i)).sum();
-        reporter.event(&Event::Remeasuring { jobs: reported });
+        let reported = noisy.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
+        reporter.event(&Event::Remeasuring {
+            jobs: reported,
+            why: "measured while the machine was busy, --remeasure-noisy".into(),
+        });
         for i in noisy {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 return true;
@@ -61,22 +110,34 @@ impl Runner<'_> {
                     .unwrap_or_else(|| format!("it ended {}", again.status));
                 rows[i].remeasured = Some(format!("measured again, which was no better: {why}"));
             }
-            reporter.event(&Event::JobFinished { row: &rows[i] });
-            // Rows that reuse this one (the sweep's default point) take the final measurement.
-            for reuser in jobs.iter().filter(|j| j.same_as == Some(id)) {
-                let Some(k) = rows.iter().position(|r| r.label.job == reuser.label.job) else {
-                    continue;
-                };
-                let mut row = rows[i].clone();
-                row.label = reuser.label.clone();
-                row.device.insert(
-                    "measured_as".into(),
-                    format!("job {} ({} suite)", id, rows[i].label.suite),
-                );
-                reporter.event(&Event::JobFinished { row: &row });
-                rows[k] = row;
-            }
+            report_with_reusers(jobs, rows, i, reporter);
         }
         false
+    }
+}
+
+/// How many rows reuse `row` (the sweep's default point reuses the render row).
+fn reusing(jobs: &[Job], row: &Row) -> usize {
+    jobs.iter()
+        .filter(|j| j.same_as == Some(row.label.job))
+        .count()
+}
+
+/// Reports `rows[i]` finished again, and the rows reusing it, which take its measurement.
+fn report_with_reusers(jobs: &[Job], rows: &mut [Row], i: usize, reporter: &mut dyn Reporter) {
+    reporter.event(&Event::JobFinished { row: &rows[i] });
+    let id = rows[i].label.job;
+    for reuser in jobs.iter().filter(|j| j.same_as == Some(id)) {
+        let Some(k) = rows.iter().position(|r| r.label.job == reuser.label.job) else {
+            continue;
+        };
+        let mut row = rows[i].clone();
+        row.label = reuser.label.clone();
+        row.device.insert(
+            "measured_as".into(),
+            format!("job {} ({} suite)", id, rows[i].label.suite),
+        );
+        reporter.event(&Event::JobFinished { row: &row });
+        rows[k] = row;
     }
 }

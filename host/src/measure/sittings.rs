@@ -1,0 +1,179 @@
+//! Rows of one job measured in several sittings (`--sittings N`), merged into one: the
+//! estimates span the sittings, so that an interval covers what repeats across the run, not
+//! only what repeats within one sitting's few hundred milliseconds.
+
+use crate::analyze::Estimate;
+use crate::measure::records::Sittings;
+use crate::measure::Row;
+
+/// One estimate over two sittings' estimates, `medians` being every sitting's median so far
+/// (this one's included): the median is theirs, the interval runs from the lowest sitting's
+/// lower bound to the highest's upper bound (and covers every sitting's median), the counts
+/// add up.
+pub fn span(a: &Estimate, b: &Estimate, medians: &[f64]) -> Estimate {
+    let mut m = medians.to_vec();
+    m.sort_by(f64::total_cmp);
+    let median = if m.is_empty() {
+        (a.median + b.median) / 2.0
+    } else if m.len() % 2 == 1 {
+        m[m.len() / 2]
+    } else {
+        (m[m.len() / 2 - 1] + m[m.len() / 2]) / 2.0
+    };
+    let n = a.n + b.n;
+    let mean = (a.mean * a.n as f64 + b.mean * b.n as f64) / n.max(1) as f64;
+    // The pooled variance: each sitting's own, plus its mean's distance from the pooled mean.
+    let part = |e: &Estimate| {
+        e.n.saturating_sub(1) as f64 * e.stddev * e.stddev
+            + e.n as f64 * (e.mean - mean) * (e.mean - mean)
+    };
+    let stddev = ((part(a) + part(b)) / n.saturating_sub(1).max(1) as f64).sqrt();
+    let lowest = m.first().copied().unwrap_or(median);
+    let highest = m.last().copied().unwrap_or(median);
+    Estimate {
+        n,
+        min: a.min.min(b.min),
+        median,
+        mean,
+        p95: a.p95.max(b.p95),
+        max: a.max.max(b.max),
+        stddev,
+        median_ci_low: a.median_ci_low.min(b.median_ci_low).min(lowest),
+        median_ci_high: a.median_ci_high.max(b.median_ci_high).max(highest),
+        outliers: a.outliers + b.outliers,
+    }
+}
+
+/// Merges `again`, a later sitting of the job of `row`, into `row`. A noisy sitting beside a
+/// clean one is left out (the clean one replaces it when it came first); two noisy ones merge
+/// and the row stays noisy.
+pub fn merge(row: &mut Row, again: Row) {
+    if !again.is_ok() || (again.noisy.is_some() && row.noisy.is_none()) {
+        return;
+    }
+    if row.noisy.is_some() && again.noisy.is_none() {
+        let wall = row.wall_ns;
+        *row = Row {
+            wall_ns: sum(wall, again.wall_ns),
+            ..again
+        };
+        row.sittings = Some(first_sitting(row));
+        return;
+    }
+    let mut s = row.sittings.take().unwrap_or_else(|| first_sitting(row));
+    let fields: [(EstimateOf, MediansOf); 3] = [
+        (|r| &mut r.wet, |s| &mut s.wet_ns),
+        (|r| &mut r.dry, |s| &mut s.dry_ns),
+        (|r| &mut r.tessellate, |s| &mut s.tessellate_ns),
+    ];
+    let mut again = again;
+    for (est, medians) in fields {
+        if let (Some(a), Some(b)) = (est(row).clone(), est(&mut again).clone()) {
+            medians(&mut s).push(b.median);
+            *est(row) = Some(span(&a, &b, medians(&mut s)));
+        }
+    }
+    // The prepare and readback parts span the sittings too, their medians unrecorded.
+    let parts: [EstimateOf; 3] = [|r| &mut r.prepare, |r| &mut r.readback, |r| &mut r.convert];
+    for est in parts {
+        if let (Some(a), Some(b)) = (est(row).clone(), est(&mut again).clone()) {
+            *est(row) = Some(span(&a, &b, &[a.median, b.median]));
+        }
+    }
+    row.frames_ns.extend(again.frames_ns);
+    row.wall_ns = sum(row.wall_ns, again.wall_ns);
+    row.sittings = Some(s);
+}
+
+/// A row's estimate of one series.
+type EstimateOf = fn(&mut Row) -> &mut Option<Estimate>;
+/// The sitting medians of that series.
+type MediansOf = fn(&mut Sittings) -> &mut Vec<f64>;
+
+fn sum(a: Option<u64>, b: Option<u64>) -> Option<u64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a + b),
+        (a, b) => a.or(b),
+    }
+}
+
+/// The sitting medians of a row measured once.
+fn first_sitting(row: &Row) -> Sittings {
+    let m = |e: &Option<Estimate>| e.iter().map(|e| e.median).collect();
+    Sittings {
+        wet_ns: m(&row.wet),
+        dry_ns: m(&row.dry),
+        tessellate_ns: m(&row.tessellate),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::{JobLabel, Status, Suite};
+
+    fn est(median: f64, half: f64, n: usize) -> Estimate {
+        Estimate {
+            n,
+            min: median - 2.0 * half,
+            median,
+            mean: median,
+            p95: median + 2.0 * half,
+            max: median + 3.0 * half,
+            stddev: half,
+            median_ci_low: median - half,
+            median_ci_high: median + half,
+            outliers: 0,
+        }
+    }
+
+    fn row(wet: f64, noisy: bool) -> Row {
+        let label = JobLabel::for_test(1, "p", "s.svg", Suite::Render);
+        let mut r = Row::failed(label, &Status::Ok, None);
+        r.wet = Some(est(wet, 1.0, 20));
+        r.dry = Some(est(2.0 * wet, 2.0, 10));
+        r.frames_ns = vec![wet as u64; 3];
+        r.noisy = noisy.then(|| "busy".into());
+        r.wall_ns = Some(100);
+        r
+    }
+
+    #[test]
+    fn two_sittings_span_both_intervals_and_medians() {
+        let mut r = row(100.0, false);
+        merge(&mut r, row(110.0, false));
+        let wet = r.wet.as_ref().unwrap();
+        assert_eq!(wet.median, 105.0);
+        assert_eq!((wet.median_ci_low, wet.median_ci_high), (99.0, 111.0));
+        assert_eq!(wet.n, 40);
+        assert!(wet.stddev > 1.0, "the sittings' difference counts: {wet:?}");
+        let s = r.sittings.as_ref().unwrap();
+        assert_eq!(s.wet_ns, [100.0, 110.0]);
+        assert_eq!(s.dry_ns, [200.0, 220.0]);
+        assert_eq!(r.frames_ns.len(), 6);
+        assert_eq!(r.wall_ns, Some(200));
+        // A third sitting: the median of the three medians.
+        merge(&mut r, row(150.0, false));
+        let wet = r.wet.as_ref().unwrap();
+        assert_eq!(wet.median, 110.0);
+        assert_eq!(wet.median_ci_high, 151.0);
+    }
+
+    #[test]
+    fn a_noisy_sitting_beside_a_clean_one_is_left_out() {
+        let mut r = row(100.0, false);
+        merge(&mut r, row(300.0, true));
+        assert_eq!(r.wet.as_ref().unwrap().median, 100.0);
+        assert!(r.sittings.is_none() && r.noisy.is_none());
+        let mut r = row(300.0, true);
+        merge(&mut r, row(100.0, false));
+        assert_eq!(r.wet.as_ref().unwrap().median, 100.0);
+        assert!(r.noisy.is_none());
+        assert_eq!(r.sittings.as_ref().unwrap().wet_ns, [100.0]);
+        assert_eq!(r.wall_ns, Some(200));
+        let mut r = row(300.0, true);
+        merge(&mut r, row(310.0, true));
+        assert!(r.noisy.is_some());
+        assert_eq!(r.wet.as_ref().unwrap().median, 305.0);
+    }
+}
