@@ -333,8 +333,10 @@ fn a_gpu_renderer_on_a_software_adapter_samples_a_quarter_budget_and_no_dry_afte
         );
         assert!(gpu["dry_ns"].is_null(), "{}", gpu["dry_ns"]);
     }
+    // Its floor: 2 wet frames when a frame took a tenth of its budget, else 5.
+    let floor = if cold_ms > 1.0 { 2 } else { 5 };
     assert!(
-        gpu["wet_ns"]["n"].as_u64().unwrap() >= 3,
+        gpu["wet_ns"]["n"].as_u64().unwrap() >= floor,
         "{}",
         gpu["wet_ns"]
     );

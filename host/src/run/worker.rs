@@ -305,7 +305,13 @@ pub fn render_job(
     // (A slow frame is one of a job with a budget: without one, nothing is skipped.)
     let no_dry =
         slow && on_software && n.target_ci > 0.0 && cold_render_ns / 1_000_000 > n.budget_ms;
-    let (min_dry, min_wet) = if slow { (1, 3) } else { (3, 5) };
+    // And 2 wet frames for such a renderer on a software adapter, slow there: llvmpipe's.
+    let min_wet_slow = if on_software && n.target_ci > 0.0 {
+        2
+    } else {
+        3
+    };
+    let (min_dry, min_wet) = if slow { (1, min_wet_slow) } else { (3, 5) };
     let mut dry_end = if no_dry { Stop::Software } else { Stop::Count };
     // Sub-millisecond dry samples are batched as wet frames are: k (prepare + frame) pairs per
     // sample, k from the cold pair (never faster than a warm one, so k errs small).
