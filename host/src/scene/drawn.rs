@@ -6,7 +6,6 @@
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
-use abi_stable::std_types::RString;
 use vgpu_plugin_api as api;
 use vgpu_plugin_api::{Feature, Features};
 
@@ -178,9 +177,8 @@ pub(crate) fn scene(d: &Drawing, path: &Path, extra_roots: &[PathBuf]) -> api::S
             }
         });
     }
-    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut roots = vec![base_dir.clone()];
-    roots.extend(extra_roots.iter().cloned());
+    let (base_dir, roots) = super::folders(path, extra_roots);
+    let source = super::Source::of(path, &base_dir, &roots);
     api::Scene {
         width: d.size as f32,
         height: d.size as f32,
@@ -192,16 +190,9 @@ pub(crate) fn scene(d: &Drawing, path: &Path, extra_roots: &[PathBuf]) -> api::S
         filters: Default::default(),
         features,
         svg: Default::default(),
-        file_name: RString::from(
-            path.file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-        ),
-        base_dir: RString::from(base_dir.to_string_lossy().into_owned()),
-        resource_roots: roots
-            .iter()
-            .map(|r| RString::from(r.to_string_lossy().into_owned()))
-            .collect(),
+        file_name: source.file_name,
+        base_dir: source.base_dir,
+        resource_roots: source.resource_roots,
     }
 }
 

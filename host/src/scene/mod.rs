@@ -140,6 +140,38 @@ pub struct LoadedScene {
     pub lower_ns: Option<u64>,
 }
 
+/// The folder of the scene at `path` (relative references resolve against it) and the folders
+/// it may read from: that one first, then `extra_roots`.
+pub(crate) fn folders(path: &Path, extra_roots: &[PathBuf]) -> (PathBuf, Vec<PathBuf>) {
+    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut roots = vec![base_dir.clone()];
+    roots.extend(extra_roots.iter().cloned());
+    (base_dir, roots)
+}
+
+/// The fields of a scene that say where it came from.
+pub(crate) struct Source {
+    pub(crate) file_name: RString,
+    pub(crate) base_dir: RString,
+    pub(crate) resource_roots: abi_stable::std_types::RVec<RString>,
+}
+
+impl Source {
+    /// For the scene at `path`, with [`folders`]' answer.
+    pub(crate) fn of(path: &Path, base_dir: &Path, roots: &[PathBuf]) -> Source {
+        let text = |p: &Path| RString::from(p.to_string_lossy().into_owned());
+        Source {
+            file_name: RString::from(
+                path.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            ),
+            base_dir: text(base_dir),
+            resource_roots: roots.iter().map(|r| text(r)).collect(),
+        }
+    }
+}
+
 /// A generated scene, built straight as its display list (the scene its SVG text at `path`
 /// would load as, without its `svg`): no parse or lowering time.
 pub fn generated_scene(
@@ -228,9 +260,7 @@ pub fn load_data(
     if data.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(SceneError::Empty);
     }
-    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut roots = vec![base_dir.clone()];
-    roots.extend(extra_roots.iter().cloned());
+    let (base_dir, roots) = folders(path, extra_roots);
     let options = usvg::Options {
         resources_dir: Some(base_dir.clone()),
         fontdb: fontdb.clone(),
@@ -254,6 +284,7 @@ pub fn load_data(
     if segments > MAX_SEGMENTS {
         return Err(SceneError::TooManySegments(segments));
     }
+    let source = Source::of(path, &base_dir, &roots);
     let scene = api::Scene {
         width: w,
         height: h,
@@ -265,16 +296,9 @@ pub fn load_data(
         filters: lower.filters.into(),
         features: lower.features,
         svg: data.into(),
-        file_name: RString::from(
-            path.file_name()
-                .map(|n| n.to_string_lossy().into_owned())
-                .unwrap_or_default(),
-        ),
-        base_dir: RString::from(base_dir.to_string_lossy().into_owned()),
-        resource_roots: roots
-            .iter()
-            .map(|r| RString::from(r.to_string_lossy().into_owned()))
-            .collect(),
+        file_name: source.file_name,
+        base_dir: source.base_dir,
+        resource_roots: source.resource_roots,
     };
     Ok(LoadedScene {
         scene,

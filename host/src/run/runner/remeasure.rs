@@ -30,35 +30,18 @@ impl Runner<'_> {
                     && (r.wet.is_some() || r.dry.is_some() || r.tessellate.is_some())
             })
             .collect();
-        for sitting in 2..=self.options.sittings {
-            let reported = timed.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
-            reporter.event(&Event::Remeasuring {
-                jobs: reported,
-                why: format!("sitting {sitting} of {}", self.options.sittings),
-            });
-            for &i in &timed {
-                if self.options.interrupt.load(Ordering::SeqCst) {
-                    return true;
-                }
-                let id = rows[i].label.job;
-                let Some(job) = jobs.iter().find(|j| j.label.job == id) else {
-                    continue;
-                };
-                reporter.event(&Event::JobStarted {
-                    job: id,
-                    title: format!(
-                        "{} / {} (sitting {sitting})",
-                        job.label.plugin, job.label.scene
-                    ),
-                });
-                let Some(again) = self.measure(job, None, reporter) else {
-                    return true;
-                };
-                crate::measure::sittings::merge(&mut rows[i], again);
-                report_with_reusers(jobs, rows, i, reporter);
-            }
-        }
-        false
+        let n = self.options.sittings;
+        (2..=n).any(|sitting| {
+            let why = format!("sitting {sitting} of {n}");
+            self.again(
+                jobs,
+                rows,
+                &timed,
+                &why,
+                reporter,
+                crate::measure::sittings::merge,
+            )
+        })
     }
 
     /// Re-measures the noisy rows among `rows`; `true` when the run was interrupted.
@@ -77,13 +60,42 @@ impl Runner<'_> {
         if noisy.is_empty() {
             return false;
         }
-        // Each finished row is reported again: the noisy ones and the rows reusing them.
-        let reported = noisy.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
+        let why = "noisy, --remeasure-noisy";
+        self.again(jobs, rows, &noisy, why, reporter, |row, mut again| {
+            let first = row.noisy.clone().unwrap_or_default();
+            if again.is_ok() && again.noisy.is_none() {
+                again.remeasured =
+                    Some(format!("second measurement; the first was noisy: {first}"));
+                *row = again;
+            } else {
+                let why = again
+                    .noisy
+                    .clone()
+                    .unwrap_or_else(|| format!("it ended {}", again.status));
+                row.remeasured = Some(format!("measured again, which was no better: {why}"));
+            }
+        })
+    }
+
+    /// One more pass over the jobs of `rows[picked]`: each measured again and folded into its
+    /// row by `fold`, which is reported again with the rows reusing it; `true` when the run
+    /// was interrupted.
+    fn again(
+        &mut self,
+        jobs: &[Job],
+        rows: &mut [Row],
+        picked: &[usize],
+        why: &str,
+        reporter: &mut dyn Reporter,
+        fold: impl Fn(&mut Row, Row),
+    ) -> bool {
+        // Each finished row is reported again, and so are the rows reusing it.
+        let reported = picked.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
         reporter.event(&Event::Remeasuring {
             jobs: reported,
-            why: "measured while the machine was busy, --remeasure-noisy".into(),
+            why: why.to_string(),
         });
-        for i in noisy {
+        for &i in picked {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 return true;
             }
@@ -93,23 +105,12 @@ impl Runner<'_> {
             };
             reporter.event(&Event::JobStarted {
                 job: id,
-                title: format!("{} / {} (again)", job.label.plugin, job.label.scene),
+                title: format!("{} / {} ({why})", job.label.plugin, job.label.scene),
             });
-            let Some(mut again) = self.measure(job, None, reporter) else {
+            let Some(row) = self.measure(job, None, reporter) else {
                 return true;
             };
-            let first = rows[i].noisy.clone().unwrap_or_default();
-            if again.is_ok() && again.noisy.is_none() {
-                again.remeasured =
-                    Some(format!("second measurement; the first was noisy: {first}"));
-                rows[i] = again;
-            } else {
-                let why = again
-                    .noisy
-                    .clone()
-                    .unwrap_or_else(|| format!("it ended {}", again.status));
-                rows[i].remeasured = Some(format!("measured again, which was no better: {why}"));
-            }
+            fold(&mut rows[i], row);
             report_with_reusers(jobs, rows, i, reporter);
         }
         false
