@@ -67,3 +67,27 @@ pub struct Sittings {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tessellate_ns: Vec<f64>,
 }
+
+/// The `device` property of a row that reuses another job's measurement (the sweep's default
+/// point is the render suite's row): `job N (render suite)`.
+const MEASURED_AS: &str = "measured_as";
+
+impl super::Row {
+    /// Whether this row is another job's measurement reused (see [`Row::reused_as`]).
+    ///
+    /// [`Row::reused_as`]: super::Row::reused_as
+    pub fn is_reused(&self) -> bool {
+        self.device.contains_key(MEASURED_AS)
+    }
+
+    /// This row's measurement as the row of the job `label`, which reuses it.
+    pub fn reused_as(&self, label: &super::JobLabel) -> super::Row {
+        let mut row = self.clone();
+        row.label = label.clone();
+        row.device.insert(
+            MEASURED_AS.into(),
+            format!("job {} ({} suite)", self.label.job, self.label.suite),
+        );
+        row
+    }
+}

@@ -10,10 +10,7 @@ use crate::report::table::{short, table};
 pub fn wall_line(rows: &[Row]) -> Option<String> {
     let mut by: BTreeMap<&str, (f64, usize)> = BTreeMap::new();
     // A reused row (a sweep's default point) was measured once, under its first job.
-    for r in rows
-        .iter()
-        .filter(|r| !r.device.contains_key("measured_as"))
-    {
+    for r in rows.iter().filter(|r| !r.is_reused()) {
         if let Some(ns) = r.wall_ns {
             let e = by.entry(r.label.plugin.as_str()).or_default();
             e.0 += ns as f64 / 1e9;

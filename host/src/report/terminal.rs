@@ -264,10 +264,7 @@ pub fn status_cell(r: &Row) -> String {
 pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
     let mut out = Vec::new();
     // A sweep point that is the render suite's row is said once, under the render row.
-    for r in rows
-        .iter()
-        .filter(|r| !r.device.contains_key("measured_as"))
-    {
+    for r in rows.iter().filter(|r| !r.is_reused()) {
         let what = match &r.label.setting {
             Some(s) => format!("{} / {} [{s}]", r.label.plugin, r.label.scene),
             None => format!("{} / {}", r.label.plugin, r.label.scene),

@@ -300,7 +300,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
             1,
             &args.scenes,
             &mut scenes,
-        )?
+        )
     } else {
         vec![]
     };
@@ -314,7 +314,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
             2,
             &args.scenes,
             &mut scenes,
-        )?
+        )
     } else {
         vec![]
     };

@@ -3,7 +3,6 @@
 
 use std::path::Path;
 
-use anyhow::Result;
 use serde::{Deserialize, Serialize};
 
 use crate::run::plan;
@@ -42,8 +41,8 @@ pub fn scaling_counts(max: usize) -> Vec<usize> {
     out
 }
 
-/// Generates scenes of each kind and count into `dir` and loads them into `scenes`; returns
-/// their indices.
+/// Builds scenes of each kind and count, named as files of `dir` (none is written: see
+/// below), into `scenes`; returns their indices.
 pub(crate) fn generated_scenes(
     dir: &Path,
     counts: &[usize],
@@ -51,7 +50,7 @@ pub(crate) fn generated_scenes(
     seed: u64,
     scene_args: &SceneArgs,
     scenes: &mut Vec<plan::SceneEntry>,
-) -> Result<Vec<usize>> {
+) -> Vec<usize> {
     let mut todo = vec![];
     for &(kind, layout) in kinds {
         let mut seen = std::collections::BTreeSet::new();
@@ -69,38 +68,29 @@ pub(crate) fn generated_scenes(
     // have no parse or lowering time. `host generate` writes any of them as SVG.
     let mut order: Vec<usize> = (0..todo.len()).collect();
     order.sort_by_key(|&i| std::cmp::Reverse(todo[i].1));
-    let options = scene_args.options();
-    let done = crate::analyze::par_map(&order, |&i| {
+    let roots = scene_args.options().resource_roots;
+    let folder = dir.file_name().unwrap_or_default().to_string_lossy();
+    let mut built = crate::analyze::par_map(&order, |&i| {
         let (kind, drawn, layout) = todo[i];
-        let label = plan::primitive_label(kind, layout);
-        let file = format!("{label}-{drawn}.svg");
+        let file = format!("{}-{drawn}.svg", plan::primitive_label(kind, layout));
         let path = dir.join(&file);
         let generate = GenerateOptions {
             layout,
             ..GenerateOptions::new(kind, drawn, seed)
         };
-        let scene = crate::scene::generated_scene(&generate, &path, &options.resource_roots);
+        let scene = crate::scene::generated_scene(&generate, &path, &roots);
         let entry = plan::SceneEntry {
-            name: format!(
-                "{}/{file}",
-                dir.file_name().unwrap_or_default().to_string_lossy(),
-            ),
+            name: format!("{folder}/{file}"),
             path,
             loaded: Ok(scene),
-            generated: None,
+            generated: Some(todo[i]),
             size: None,
         };
-        anyhow::Ok((i, entry))
+        (i, entry)
     });
     // Back in the order of `todo`: each series climbs from its smallest count.
-    let mut done = done.into_iter().collect::<Result<Vec<_>>>()?;
-    done.sort_by_key(|d| d.0);
-    let mut loaded: Vec<plan::SceneEntry> = done.into_iter().map(|d| d.1).collect();
-    let meta = todo;
+    built.sort_by_key(|b| b.0);
     let first = scenes.len();
-    for (entry, m) in loaded.iter_mut().zip(meta) {
-        entry.generated = Some(m);
-    }
-    scenes.extend(loaded);
-    Ok((first..scenes.len()).collect())
+    scenes.extend(built.into_iter().map(|b| b.1));
+    (first..scenes.len()).collect()
 }

@@ -534,15 +534,7 @@ impl<'a> Runner<'a> {
             let reused = job
                 .same_as
                 .and_then(|id| rows.iter().find(|r| r.label.job == id && r.is_ok()))
-                .map(|r| {
-                    let mut row = r.clone();
-                    row.label = job.label.clone();
-                    row.device.insert(
-                        "measured_as".into(),
-                        format!("job {} ({} suite)", r.label.job, r.label.suite),
-                    );
-                    row
-                });
+                .map(|r| r.reused_as(&job.label));
             if let Some(row) = reused {
                 reporter.event(&Event::JobFinished { row: &row });
                 rows.push(row);

@@ -26,7 +26,7 @@ impl Runner<'_> {
             .filter(|&i| {
                 let r = &rows[i];
                 r.is_ok()
-                    && !r.device.contains_key("measured_as")
+                    && !r.is_reused()
                     && (r.wet.is_some() || r.dry.is_some() || r.tessellate.is_some())
             })
             .collect();
@@ -54,7 +54,7 @@ impl Runner<'_> {
         let noisy: Vec<usize> = (0..rows.len())
             .filter(|&i| {
                 let r = &rows[i];
-                r.noisy.is_some() && r.is_ok() && !r.device.contains_key("measured_as")
+                r.noisy.is_some() && r.is_ok() && !r.is_reused()
             })
             .collect();
         if noisy.is_empty() {
@@ -132,12 +132,7 @@ fn report_with_reusers(jobs: &[Job], rows: &mut [Row], i: usize, reporter: &mut 
         let Some(k) = rows.iter().position(|r| r.label.job == reuser.label.job) else {
             continue;
         };
-        let mut row = rows[i].clone();
-        row.label = reuser.label.clone();
-        row.device.insert(
-            "measured_as".into(),
-            format!("job {} ({} suite)", id, rows[i].label.suite),
-        );
+        let row = rows[i].reused_as(&reuser.label);
         reporter.event(&Event::JobFinished { row: &row });
         rows[k] = row;
     }
