@@ -85,8 +85,12 @@ fn a_busy_machine_flags_its_rows_noisy_and_compare_does_not_judge_them() {
     assert!(!noisy.is_empty(), "no row saw the busy loops: {busy:?}");
     for r in &noisy {
         let why = r["noisy"].as_str().unwrap();
+        // Busy loops on every core also slow the worker's own core (a virtual CPU beside a
+        // busy one runs slower): its gauge may say so first.
         assert!(
-            why.contains("other processes used") || why.starts_with("drift"),
+            why.contains("other processes used")
+                || why.starts_with("drift")
+                || why.starts_with("the worker's core was slow"),
             "{why}"
         );
         assert!(r["interference"]["others_cores"].as_f64().is_some(), "{r}");

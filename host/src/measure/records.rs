@@ -51,6 +51,23 @@ pub struct Interference {
     /// whose bursts differ ran on machines of different speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub compute_ns: Option<f64>,
+    /// The worker's own core during the timed samples: the median of a fixed burst of
+    /// arithmetic timed on its measuring thread after each sample, ns (see
+    /// [`crate::run::gauge`]). Two runs' rows whose gauges differ ran on cores of different
+    /// speed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub core_ns: Option<f64>,
+    /// `core_ns` over the run's fast core speed (the 10th percentile of its jobs so far).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub core_ratio: Option<f64>,
+    /// Samples left out because the core ran slow while they were taken (its gauge over
+    /// 1.25x the job's fastest).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub slow_core_samples: u32,
+}
+
+fn is_zero(v: &u32) -> bool {
+    *v == 0
 }
 
 /// A job measured in several sittings (`--sittings N`), each a whole pass of the run apart:

@@ -23,3 +23,22 @@ impl JobLabel {
         }
     }
 }
+
+impl super::records::Interference {
+    /// A quiet machine for unit tests: no load, no other processes, no probes.
+    pub fn for_test() -> super::records::Interference {
+        super::records::Interference {
+            load_before: 0.0,
+            load_after: 0.0,
+            others_cores: 0.0,
+            steal_cores: 0.0,
+            memory_latency_ratio: None,
+            compute_time_ratio: None,
+            memory_ns: None,
+            compute_ns: None,
+            core_ns: None,
+            core_ratio: None,
+            slow_core_samples: 0,
+        }
+    }
+}

@@ -340,21 +340,28 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
 /// neighbours), so the pair says nothing about the plugin.
 pub const MACHINE_DIFFERS: (f64, f64) = (0.25, 0.10);
 
-/// Whether the machine ran the two rows' jobs at different speeds: one of their speed probes
-/// differs between them by over its share of [`MACHINE_DIFFERS`].
+/// Two rows' gauges of the worker's core ([`crate::run::gauge`]) differ by more than this
+/// share: the core ran at a different speed for the two (steady to a few percent; a slow core
+/// takes 1.5 to 2x).
+pub const CORE_DIFFERS: f64 = 0.10;
+
+/// Whether the machine ran the two rows' jobs at different speeds: their gauges of the
+/// worker's core differ by over [`CORE_DIFFERS`] or, for rows without one, one of the host's
+/// speed probes differs by over its share of [`MACHINE_DIFFERS`].
 pub fn machine_differs(o: &Row, n: &Row) -> bool {
     let (Some(a), Some(b)) = (o.interference.as_ref(), n.interference.as_ref()) else {
         return false;
     };
-    [
-        (a.compute_ns, b.compute_ns, MACHINE_DIFFERS.1),
-        (a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0),
-    ]
-    .into_iter()
-    .any(|(x, y, share)| match (x, y) {
+    let differs = |x: Option<f64>, y: Option<f64>, share: f64| match (x, y) {
         (Some(x), Some(y)) if x > 0.0 && y > 0.0 => (y / x).ln().abs() > (1.0 + share).ln(),
         _ => false,
-    })
+    };
+    if a.core_ns.is_some() && b.core_ns.is_some() {
+        // The host's probes ran on another virtual CPU than the worker: its core says.
+        return differs(a.core_ns, b.core_ns, CORE_DIFFERS);
+    }
+    differs(a.compute_ns, b.compute_ns, MACHINE_DIFFERS.1)
+        || differs(a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0)
 }
 
 /// How an accuracy change is called: `less accurate` past the threshold, `more accurate`
@@ -570,5 +577,33 @@ mod tests {
         // A 30% slowdown beyond both sides' spans is still found.
         assert_eq!(verdict_of([100.0, 104.0], [130.0, 133.0]), Verdict::Slower);
         assert_eq!(verdict_of([130.0, 133.0], [100.0, 104.0]), Verdict::Faster);
+    }
+
+    #[test]
+    fn rows_on_cores_of_other_speed_are_not_judged_and_the_host_probe_is_not_asked() {
+        use crate::measure::records::Interference;
+        let on = |core_ns: Option<f64>, compute_ns: f64| {
+            let mut r = row(100.0);
+            r.interference = Some(Interference {
+                memory_ns: Some(100.0),
+                compute_ns: Some(compute_ns),
+                core_ns,
+                ..Interference::for_test()
+            });
+            r
+        };
+        // Cores at 8.3 and 14.1 us: a different speed, whatever the host's probe says.
+        assert!(machine_differs(
+            &on(Some(8_300.0), 3e5),
+            &on(Some(14_100.0), 3e5)
+        ));
+        // The same core speed: the host's probe (another virtual CPU) differing says nothing.
+        assert!(!machine_differs(
+            &on(Some(8_300.0), 3e5),
+            &on(Some(8_600.0), 5e5)
+        ));
+        // Rows without a gauge fall back on the host's probes.
+        assert!(machine_differs(&on(None, 3e5), &on(None, 5e5)));
+        assert!(!machine_differs(&on(None, 3e5), &on(None, 3.1e5)));
     }
 }

@@ -30,14 +30,28 @@ pub fn wall_line(rows: &[Row]) -> Option<String> {
     Some(format!("job time {total:.1} s: {}", parts.join(", ")))
 }
 
-/// How fast the machine ran during the run, from the speed probes around its jobs: the median
-/// burst of arithmetic against the fastest, and the jobs judged slow. Two runs' lines say
-/// whether their timings can be compared at all.
+/// How fast the machine ran during the run: the median gauge of the workers' cores (or, for
+/// runs without one, the host's burst of arithmetic around the jobs) against the fastest, the
+/// jobs judged slow and the samples left out. Two runs' lines say whether their timings can be
+/// compared at all.
 pub fn machine_line(rows: &[Row]) -> Option<String> {
-    let mut probes: Vec<f64> = rows
-        .iter()
-        .filter_map(|r| r.interference.as_ref()?.compute_ns)
-        .collect();
+    let of = |f: fn(&crate::measure::records::Interference) -> Option<f64>| -> Vec<f64> {
+        rows.iter()
+            .filter_map(|r| f(r.interference.as_ref()?))
+            .collect()
+    };
+    let core = of(|i| i.core_ns);
+    let (mut probes, what) = if core.len() >= 8 {
+        (
+            core,
+            "the workers' cores: a burst of arithmetic after each sample took",
+        )
+    } else {
+        (
+            of(|i| i.compute_ns),
+            "machine speed: a burst of arithmetic took",
+        )
+    };
     if probes.len() < 8 {
         return None;
     }
@@ -46,14 +60,23 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
     let slow = rows
         .iter()
         .filter(|r| {
-            r.noisy
-                .as_deref()
-                .is_some_and(|n| n.starts_with("the machine was slow"))
+            r.noisy.as_deref().is_some_and(|n| {
+                n.starts_with("the machine was slow") || n.starts_with("the worker's core was slow")
+            })
         })
         .count();
+    let left_out: u32 = rows
+        .iter()
+        .filter_map(|r| Some(r.interference.as_ref()?.slow_core_samples))
+        .sum();
+    let left_out = if left_out > 0 {
+        format!(", {left_out} samples left out (taken while the core ran slow)")
+    } else {
+        String::new()
+    };
     Some(format!(
-        "machine speed: a burst of arithmetic took {:.0} us at the median job, {:.2}x its fastest \
-         ({:.0} us); {slow} jobs measured while the machine was slow (noisy)",
+        "{what} {:.1} us at the median job, {:.2}x its fastest ({:.1} us); {slow} jobs measured \
+         while the machine was slow (noisy){left_out}",
         median / 1e3,
         median / fastest,
         fastest / 1e3,
@@ -194,14 +217,9 @@ mod tests {
             );
             let mut r = Row::failed(label, &Status::Ok, None);
             r.interference = Some(Interference {
-                load_before: 0.0,
-                load_after: 0.0,
-                others_cores: 0.0,
-                steal_cores: 0.0,
-                memory_latency_ratio: None,
-                compute_time_ratio: None,
                 memory_ns: Some(120.0),
                 compute_ns: Some(compute_us * 1e3),
+                ..Interference::for_test()
             });
             if compute_us > 300.0 {
                 r.noisy = Some("the machine was slow: a fixed burst of arithmetic took".into());
@@ -223,7 +241,24 @@ mod tests {
             .collect();
         let line = machine_line(&rows).unwrap();
         assert!(
-            line.contains("took 318 us at the median job, 1.43x its fastest (223 us); 6 jobs"),
+            line.contains("took 318.0 us at the median job, 1.43x its fastest (223.0 us); 6 jobs"),
+            "{line}"
+        );
+        // With the workers' gauges, those say, and the samples left out are counted.
+        let gauged: Vec<Row> = rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, mut r)| {
+                let g = r.interference.as_mut().unwrap();
+                g.core_ns = Some(if i < 5 { 8_000.0 } else { 14_000.0 });
+                g.slow_core_samples = 2;
+                r
+            })
+            .collect();
+        let line = machine_line(&gauged).unwrap();
+        assert!(
+            line.starts_with("the workers' cores: a burst of arithmetic after each sample took 14.0 us at the median job, 1.75x its fastest (8.0 us)")
+                && line.ends_with("20 samples left out (taken while the core ran slow)"),
             "{line}"
         );
     }

@@ -8,6 +8,7 @@ pub mod process;
 pub mod sampling;
 pub mod sandbox;
 pub mod noise;
+pub mod gauge;
 pub mod monitor;
 pub mod event;
 pub mod reference;

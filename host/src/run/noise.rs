@@ -5,6 +5,7 @@
 //! so.
 
 use crate::measure::records::Interference;
+use crate::run::gauge::CoreGauge;
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -127,20 +128,7 @@ pub fn memory_latency() -> Option<f64> {
 /// neighbour's work gets fewer of them, and its `/proc` shows no steal. The median of three.
 pub fn compute_time() -> f64 {
     let mut times: Vec<f64> = (0..3)
-        .map(|k| {
-            let mut x = [1u64, 2, 3, 4, 5, 6, 7, 8 + k];
-            let t = Instant::now();
-            for _ in 0..100_000 {
-                for v in x.iter_mut() {
-                    *v = v
-                        .wrapping_mul(6_364_136_223_846_793_005)
-                        .wrapping_add(1_442_695_040_888_963_407);
-                }
-                x = std::hint::black_box(x);
-            }
-            std::hint::black_box(x);
-            t.elapsed().as_nanos() as f64
-        })
+        .map(|k| crate::run::gauge::burst(100_000, k) as f64)
         .collect();
     times.sort_by(f64::total_cmp);
     times[1]
@@ -252,6 +240,7 @@ pub fn judge(
     wet_ns: &[u64],
     busy_before: bool,
     baseline: Option<Speed>,
+    core: Option<(CoreGauge, Option<f64>)>,
 ) -> (Interference, Option<String>, bool) {
     let wall = after.at.duration_since(before.at).as_nanos().max(1) as f64;
     let busy = after.busy_ns.saturating_sub(before.busy_ns) as f64;
@@ -271,6 +260,9 @@ pub fn judge(
         compute_time_ratio: slowdown(before, after, baseline, |s| s.compute_ns),
         memory_ns: faster(before, after, |s| s.memory_ns),
         compute_ns: faster(before, after, |s| s.compute_ns),
+        core_ns: core.map(|(g, _)| g.core_ns as f64),
+        core_ratio: core.and_then(|(g, base)| Some(g.core_ns as f64 / base.filter(|&b| b > 0.0)?)),
+        slow_core_samples: core.map_or(0, |(g, _)| g.left_out),
     };
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
@@ -297,7 +289,15 @@ pub fn judge(
             "the machine was slow: memory latency {r:.2}x this run's median before and after \
              the job"
         ))
-    } else if let Some(r) = i.compute_time_ratio.filter(|&r| r > MACHINE_SLOW) {
+    } else if let Some(r) = i.core_ratio.filter(|&r| r > MACHINE_SLOW) {
+        Some(format!(
+            "the worker's core was slow: a fixed burst of arithmetic on it took {r:.2}x this \
+             run's fastest during the samples"
+        ))
+    } else if let Some(r) = i
+        .compute_time_ratio
+        .filter(|&r| r > MACHINE_SLOW && i.core_ns.is_none())
+    {
         Some(format!(
             "the machine was slow: a fixed burst of arithmetic took {r:.2}x this run's median \
              before and after the job"
@@ -371,13 +371,13 @@ mod tests {
         let t = Instant::now();
         // 15 ms of other CPU in a 20 ms job: under the 20 ms floor of tick counts.
         let (before, after) = (at(t, 0, 0), at(t, 20, 15));
-        let (_, why, busy) = judge(&before, &after, &[], false, None);
+        let (_, why, busy) = judge(&before, &after, &[], false, None, None);
         assert_eq!((why, busy), (None, false));
-        let (i, why, busy) = judge(&before, &after, &[], true, None);
+        let (i, why, busy) = judge(&before, &after, &[], true, None, None);
         assert!((i.others_cores - 0.75).abs() < 1e-9 && busy);
         assert!(why.unwrap().contains("about 75% of a core"));
         // A long busy job is noisy, and busy, by itself.
-        let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false, None);
+        let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false, None, None);
         assert!(why.unwrap().contains("75% of a core") && busy);
     }
 
@@ -407,6 +407,7 @@ mod tests {
                 &[],
                 false,
                 sp(100.0, 1e5),
+                None,
             )
         };
         let (i, why, busy) = judged(sp(140.0, 1e5), sp(150.0, 1e5));
@@ -432,5 +433,43 @@ mod tests {
         assert_eq!(speed(true), Some(a));
         std::thread::sleep(Duration::from_millis(120));
         assert!(speed(true).is_some());
+    }
+
+    #[test]
+    fn a_slow_worker_core_is_noisy_and_then_the_host_probe_is_not_asked() {
+        let t = Instant::now();
+        let (before, after) = (at(t, 0, 0), at(t, 100, 0));
+        let sp = Some(Speed {
+            memory_ns: 100.0,
+            compute_ns: 1.6e5,
+        });
+        let base = Some(Speed {
+            memory_ns: 100.0,
+            compute_ns: 1e5,
+        });
+        let gauge = |core_ns, left_out| CoreGauge { core_ns, left_out };
+        let judged = |core| {
+            judge(
+                &before.with_speed(sp),
+                &after.with_speed(sp),
+                &[],
+                false,
+                base,
+                core,
+            )
+        };
+        // The worker's core at 1.7x the run's fastest: noisy, said of the core.
+        let (i, why, _) = judged(Some((gauge(14_000, 3), Some(8_200.0))));
+        assert!((i.core_ratio.unwrap() - 14.0 / 8.2).abs() < 1e-9);
+        assert_eq!((i.core_ns, i.slow_core_samples), (Some(14_000.0), 3));
+        assert!(why
+            .unwrap()
+            .contains("worker's core was slow: a fixed burst of arithmetic on it took 1.71x"));
+        // At its fast speed the host's slow probe (the other virtual CPU) is not a reason.
+        let (_, why, _) = judged(Some((gauge(8_300, 0), Some(8_200.0))));
+        assert_eq!(why, None);
+        // Without a gauge the host's probe still judges.
+        let (_, why, _) = judged(None);
+        assert!(why.unwrap().contains("arithmetic took 1.60x"));
     }
 }

@@ -6,6 +6,7 @@
 //! worker's stdout when it started; the worker points its own fd 1 at stderr before loading a
 //! plugin, so whatever a plugin prints cannot corrupt the channel.
 
+use crate::run::gauge::CoreGauge;
 use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
@@ -202,6 +203,9 @@ pub struct RenderSamples {
     /// (prepare + frame) pairs timed together per dry sample; `dry_ns` holds per-pair times.
     #[serde(default = "one")]
     pub dry_batch: u32,
+    /// The worker's core during the wet samples (see [`crate::run::gauge`]).
+    #[serde(default)]
+    pub core: Option<CoreGauge>,
 }
 
 fn one() -> u32 {
@@ -225,6 +229,9 @@ pub struct TessSamples {
     pub triangles: usize,
     /// The meshes of the last call, when asked for.
     pub meshes: Option<Vec<Mesh>>,
+    /// The worker's core during the timed calls (see [`crate::run::gauge`]).
+    #[serde(default)]
+    pub core: Option<CoreGauge>,
 }
 
 /// The samples of a job of either kind.

@@ -12,6 +12,7 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
+use crate::run::gauge::Gauged;
 use crate::run::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
@@ -292,7 +293,6 @@ pub fn render_job(
     let over = |share: u32| {
         n.budget_ms > 0 && started.elapsed().as_millis() as u64 > n.budget_ms / share as u64
     };
-    let mut dry_ns = Vec::with_capacity(n.dry);
     let mut prepare_ns = Vec::with_capacity(n.dry);
     stage(Stage::Prepare);
     // Floors before the budget may stop a series: 3 dry and 5 wet samples, or 1 and 3 for a
@@ -316,13 +316,20 @@ pub fn render_job(
     // Sub-millisecond dry samples are batched as wet frames are: k (prepare + frame) pairs per
     // sample, k from the cold pair (never faster than a warm one, so k errs small).
     let dry_batch = batch_for(&[cold_prepare_ns + cold_render_ns]);
+    // As wet samples are, each gauged (see below).
+    let mut dry = Gauged::with_capacity(n.dry);
+    let keep_dry = if n.target_ci > 0.0 {
+        min_dry
+    } else {
+        usize::MAX
+    };
     for i in 0..if no_dry { 0 } else { n.dry } {
-        if let Some(end) = should_stop(&dry_ns, min_dry, n.target_ci, over(3)) {
+        if let Some(end) = should_stop(&dry.kept(keep_dry), min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;
         }
         trace::mark(&format!("{plugin}/{scene_name}/dry sample {i}"));
-        let (mut prepare, mut dry) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
+        let (mut prepare, mut pair) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
         // One range per pair, or per sample when batched (as wet samples are).
         let batched = (dry_batch > 1).then(|| span("dry (batch)"));
         let pair_span = |what: &str| (dry_batch == 1).then(|| span(what));
@@ -338,15 +345,18 @@ pub fn render_job(
             let t2 = Instant::now();
             drop(g);
             prepare += t1 - t0;
-            dry += (t1 - t0) + (t2 - t1b);
+            pair += (t1 - t0) + (t2 - t1b);
         }
         drop(batched);
         prepare_ns.push(prepare.as_nanos() as u64 / dry_batch as u64);
-        dry_ns.push(dry.as_nanos() as u64 / dry_batch as u64);
+        dry.push(pair.as_nanos() as u64 / dry_batch as u64);
     }
-    if n.target_ci == 0.0 && dry_ns.len() == n.dry {
+    if n.target_ci == 0.0 && dry.len() == n.dry {
         dry_end = Stop::Fixed;
     }
+    let dry_mask = dry.mask(keep_dry);
+    let prepare_ns = crate::run::gauge::keep(&prepare_ns, &dry_mask);
+    let (dry_ns, mut gauges, mut left_out) = dry.finish(keep_dry);
     stage(Stage::Render);
     // Warm-up frames, timed to choose the batch: sub-millisecond frames are timed in batches
     // of k so that each sample lasts at least BATCH_NS.
@@ -372,10 +382,17 @@ pub fn render_job(
         warm_ns.push(nanos(t));
     }
     let batch = batch_for(&warm_ns);
-    let mut wet_ns = Vec::with_capacity(n.wet);
+    // Each wet sample is followed by a gauge of the core; with adaptive sampling, samples
+    // taken while the core ran slow are left out (fixed counts keep every frame asked for).
+    let mut wet = Gauged::with_capacity(n.wet);
+    let keep_min = if n.target_ci > 0.0 {
+        min_wet
+    } else {
+        usize::MAX
+    };
     let mut wet_end = Stop::Count;
     for i in 0..n.wet {
-        if let Some(end) = should_stop(&wet_ns, min_wet, n.target_ci, over(1)) {
+        if let Some(end) = should_stop(&wet.kept(keep_min), min_wet, n.target_ci, over(1)) {
             wet_end = end;
             break;
         }
@@ -385,12 +402,17 @@ pub fn render_job(
         for _ in 0..batch {
             check(Stage::Render, r.render())?;
         }
-        wet_ns.push(nanos(t) / batch as u64);
+        let ns = nanos(t) / batch as u64;
         drop(g);
+        wet.push(ns);
     }
-    if n.target_ci == 0.0 && wet_ns.len() == n.wet {
+    if n.target_ci == 0.0 && wet.len() == n.wet {
         wet_end = Stop::Fixed;
     }
+    let (wet_ns, wet_gauges, wet_left_out) = wet.finish(keep_min);
+    gauges.extend(wet_gauges);
+    left_out += wet_left_out;
+    let core = crate::run::gauge::record(&mut gauges, left_out);
     stage(Stage::Readback);
     let mut readback_ns = Vec::with_capacity(n.readback);
     let mut convert_ns = Vec::new();
@@ -451,6 +473,7 @@ pub fn render_job(
         wet_end: wet_end.to_string(),
         budget_ms: (n.budget_ms > 0).then_some(n.budget_ms),
         dry_batch,
+        core,
     })
 }
 
@@ -496,11 +519,13 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     // Sub-millisecond calls are timed in batches, as render frames are; the outputs of a
     // batch are freed after its clock stops.
     let batch = batch_for(&warm_ns) as usize;
-    let mut times_ns = Vec::with_capacity(job.samples);
+    let mut times = Gauged::with_capacity(job.samples);
+    let keep_min = if job.target_ci > 0.0 { 5 } else { usize::MAX };
     let sample_mark = format!("{}/{}/sample", job.plugin, scene.file_name);
     let mut outputs = Vec::with_capacity(batch);
     for i in 0..job.samples {
-        if should_stop(&times_ns, 5, job.target_ci, started.elapsed() > budget).is_some() {
+        let kept = times.kept(keep_min);
+        if should_stop(&kept, 5, job.target_ci, started.elapsed() > budget).is_some() {
             break;
         }
         trace::mark(&format!("{sample_mark} {i}"));
@@ -512,10 +537,13 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
         for _ in 0..batch {
             outputs.push(check(Stage::Tessellate, tess.tessellate(&scene, knobs))?);
         }
-        times_ns.push(nanos(t) / batch as u64);
+        let ns = nanos(t) / batch as u64;
         last = outputs.pop().expect("a batch has one call or more");
+        times.push(ns);
     }
     drop(outputs);
+    let (times_ns, mut gauges, left_out) = times.finish(keep_min);
+    let core = crate::run::gauge::record(&mut gauges, left_out);
     let mut vertices = 0;
     let mut triangles = 0;
     for m in last.meshes.iter() {
@@ -568,6 +596,7 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
         vertices,
         triangles,
         meshes: job.return_meshes.then(|| last.meshes.into_iter().collect()),
+        core,
     })
 }
 

@@ -19,10 +19,12 @@ impl Runner<'_> {
     ) -> Option<Row> {
         let run_dir = self.options.run_dir.clone();
         let started = std::time::Instant::now();
+        let mut core = None;
         let mut row = match settled {
             Some(status) => Row::failed(job.label.clone(), status, None),
             None => match self.execute(job) {
                 Ok(Samples::Render(mut samples)) => {
+                    core = samples.core;
                     let image = samples.image.take().map(|p| {
                         p.strip_prefix(&run_dir)
                             .unwrap_or(&p)
@@ -36,6 +38,7 @@ impl Runner<'_> {
                     row
                 }
                 Ok(Samples::Tessellate(samples)) => {
+                    core = samples.core;
                     let scene = match job.kind {
                         JobKind::Tessellate {
                             measure_error: true,
@@ -75,6 +78,7 @@ impl Runner<'_> {
                     &row.frames_ns,
                     busy_before,
                     crate::run::noise::speed_baseline(after.speed),
+                    core.map(|g| (g, crate::run::gauge::baseline(Some(g.core_ns)))),
                 );
                 // Kept busy by others (measurably, or short and busy after a busy job).
                 self.busy_at = busy.then(Instant::now);
