@@ -271,8 +271,8 @@ fn sittings_measure_every_job_again_and_compare_joins_runs_as_sittings() {
         } else {
             (&r["wet_ns"], &s["wet_ns"])
         };
-        if r["noisy"].is_string() || s.is_null() {
-            continue; // a noisy sitting beside a clean one is left out
+        if r["noisy"].is_string() {
+            continue; // both sittings noisy
         }
         let m: Vec<f64> = medians
             .as_array()
@@ -280,7 +280,12 @@ fn sittings_measure_every_job_again_and_compare_joins_runs_as_sittings() {
             .iter()
             .map(|v| v.as_f64().unwrap())
             .collect();
-        assert_eq!(m.len(), 2, "{r}");
+        // Two sittings, or one beside a noisy one left out.
+        assert_eq!(
+            m.len() as u64 + s["left_out"].as_u64().unwrap_or(0),
+            2,
+            "{r}"
+        );
         let (lo, hi) = (
             est["median_ci_low"].as_f64().unwrap(),
             est["median_ci_high"].as_f64().unwrap(),

@@ -64,6 +64,10 @@ pub struct Interference {
     /// 1.25x the job's fastest).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub slow_core_samples: u32,
+    /// Samples kept though taken while the core ran slow: too few were taken at its fast
+    /// speed to leave them out, so the row mixes two speeds (and is `noisy`).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub slow_core_kept: u32,
 }
 
 fn is_zero(v: &u32) -> bool {
@@ -83,6 +87,9 @@ pub struct Sittings {
     /// Tessellation-call medians.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub tessellate_ns: Vec<f64>,
+    /// Noisy sittings left out beside a clean one (their medians are not above).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub left_out: u32,
 }
 
 /// The `device` property of a row that reuses another job's measurement (the sweep's default

@@ -48,16 +48,27 @@ pub fn span(a: &Estimate, b: &Estimate, medians: &[f64]) -> Estimate {
 /// clean one is left out (the clean one replaces it when it came first); two noisy ones merge
 /// and the row stays noisy.
 pub fn merge(row: &mut Row, again: Row) {
-    if !again.is_ok() || (again.noisy.is_some() && row.noisy.is_none()) {
+    if !again.is_ok() {
+        return;
+    }
+    if again.noisy.is_some() && row.noisy.is_none() {
+        let s = row.sittings.take().unwrap_or_else(|| first_sitting(row));
+        row.sittings = Some(Sittings {
+            left_out: s.left_out + 1,
+            ..s
+        });
         return;
     }
     if row.noisy.is_some() && again.noisy.is_none() {
-        let wall = row.wall_ns;
+        let (wall, left_out) = (row.wall_ns, row.sittings.as_ref().map_or(0, |s| s.left_out));
         *row = Row {
             wall_ns: sum(wall, again.wall_ns),
             ..again
         };
-        row.sittings = Some(first_sitting(row));
+        row.sittings = Some(Sittings {
+            left_out: left_out + 1,
+            ..first_sitting(row)
+        });
         return;
     }
     let mut s = row.sittings.take().unwrap_or_else(|| first_sitting(row));
@@ -104,6 +115,7 @@ fn first_sitting(row: &Row) -> Sittings {
         wet_ns: m(&row.wet),
         dry_ns: m(&row.dry),
         tessellate_ns: m(&row.tessellate),
+        left_out: 0,
     }
 }
 
@@ -164,12 +176,16 @@ mod tests {
         let mut r = row(100.0, false);
         merge(&mut r, row(300.0, true));
         assert_eq!(r.wet.as_ref().unwrap().median, 100.0);
-        assert!(r.sittings.is_none() && r.noisy.is_none());
+        assert!(r.noisy.is_none());
+        // The row says a sitting was left out, whichever came first.
+        let s = r.sittings.as_ref().unwrap();
+        assert_eq!((s.wet_ns.as_slice(), s.left_out), ([100.0].as_slice(), 1));
         let mut r = row(300.0, true);
         merge(&mut r, row(100.0, false));
         assert_eq!(r.wet.as_ref().unwrap().median, 100.0);
         assert!(r.noisy.is_none());
-        assert_eq!(r.sittings.as_ref().unwrap().wet_ns, [100.0]);
+        let s = r.sittings.as_ref().unwrap();
+        assert_eq!((s.wet_ns.as_slice(), s.left_out), ([100.0].as_slice(), 1));
         assert_eq!(r.wall_ns, Some(200));
         let mut r = row(300.0, true);
         merge(&mut r, row(310.0, true));

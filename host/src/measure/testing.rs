@@ -39,6 +39,7 @@ impl super::records::Interference {
             core_ns: None,
             core_ratio: None,
             slow_core_samples: 0,
+            slow_core_kept: 0,
         }
     }
 }

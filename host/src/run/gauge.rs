@@ -10,6 +10,8 @@ use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 use std::time::Instant;
 
+use crate::run::sampling::{should_stop, Stop};
+
 /// A sample whose gauge took more than this times the job's fastest gauge was taken on a slow
 /// core (the gauge is steady to a few percent; a slow core takes 1.5 to 2x).
 pub const SLOW_CORE: f64 = 1.25;
@@ -74,39 +76,83 @@ impl Gauged {
         self.times.is_empty()
     }
 
-    /// Whether sample `i` was taken on a slow core.
-    fn slow(&self, i: usize, fastest: u64) -> bool {
-        self.gauges[i] as f64 > fastest as f64 * SLOW_CORE
+    /// The fastest gauge so far.
+    pub fn fastest(&self) -> Option<u64> {
+        self.gauges.iter().copied().min()
     }
 
-    /// Which samples are kept: all but those taken on a slow core when at least `min` remain
-    /// (all of them otherwise).
-    pub fn mask(&self, min: usize) -> Vec<bool> {
-        let Some(&fastest) = self.gauges.iter().min() else {
-            return Vec::new();
-        };
+    /// Whether sample `i` was taken on a core slower than `fastest` allows.
+    fn slow(&self, i: usize, fastest: Option<u64>) -> bool {
+        fastest.is_some_and(|f| self.gauges[i] as f64 > f as f64 * SLOW_CORE)
+    }
+
+    /// The samples taken at the `fastest` gauge's speed (within [`SLOW_CORE`]).
+    pub fn fast(&self, fastest: Option<u64>) -> Vec<u64> {
+        (0..self.len())
+            .filter(|&i| !self.slow(i, fastest))
+            .map(|i| self.times[i])
+            .collect()
+    }
+
+    /// Whether the series stops (see [`should_stop`]), judged on its samples at the
+    /// `fastest` gauge's speed, so that a core that slowed down midway does not end it on its
+    /// slow samples; once over budget it stops when `min` samples were taken in all.
+    pub(crate) fn stop(
+        &self,
+        fastest: Option<u64>,
+        min: usize,
+        target: f64,
+        over_budget: bool,
+    ) -> Option<Stop> {
+        should_stop(&self.fast(fastest), min, target, over_budget)
+            .or_else(|| (over_budget && self.len() >= min).then_some(Stop::Time))
+    }
+
+    /// Which samples are kept: those at the `fastest` gauge's speed when at least `keep_min`
+    /// are, every sample otherwise.
+    pub fn mask(&self, fastest: Option<u64>, keep_min: usize) -> Vec<bool> {
         let fast: Vec<bool> = (0..self.len()).map(|i| !self.slow(i, fastest)).collect();
-        if fast.iter().filter(|&&f| f).count() >= min.max(1) {
+        if fast.iter().filter(|&&f| f).count() >= keep_min.max(1) {
             fast
         } else {
             vec![true; self.len()]
         }
     }
 
-    /// The kept samples in order (see [`Gauged::mask`]).
-    pub fn kept(&self, min: usize) -> Vec<u64> {
-        keep(&self.times, &self.mask(min))
+    /// The kept samples (see [`Gauged::mask`]) and what their gauges say.
+    pub fn finish(self, fastest: Option<u64>, keep_min: usize) -> Finished {
+        let mask = self.mask(fastest, keep_min);
+        let slow_kept = (0..self.len())
+            .filter(|&i| mask[i] && self.slow(i, fastest))
+            .count() as u32;
+        Finished {
+            times: keep(&self.times, &mask),
+            gauges: keep(&self.gauges, &mask),
+            left_out: mask.iter().filter(|&&k| !k).count() as u32,
+            slow_kept,
+        }
     }
+}
 
-    /// The kept samples, the gauges taken after them and how many samples were left out.
-    pub fn finish(self, min: usize) -> (Vec<u64>, Vec<u64>, u32) {
-        let mask = self.mask(min);
-        let left_out = mask.iter().filter(|&&k| !k).count() as u32;
-        (
-            keep(&self.times, &mask),
-            keep(&self.gauges, &mask),
-            left_out,
-        )
+/// A finished series: its kept samples, the gauges after them, the samples left out and the
+/// kept ones taken on a slow core (too few were taken at the fast speed to leave them out).
+#[derive(Debug, Default, PartialEq)]
+pub struct Finished {
+    /// The kept samples, ns, in order.
+    pub times: Vec<u64>,
+    /// The gauge after each kept sample, ns.
+    pub gauges: Vec<u64>,
+    /// Samples left out.
+    pub left_out: u32,
+    /// Kept samples taken on a slow core.
+    pub slow_kept: u32,
+}
+
+/// The faster of two gauges, where known.
+pub fn faster(a: Option<u64>, b: Option<u64>) -> Option<u64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.min(b)),
+        (a, b) => a.or(b),
     }
 }
 
@@ -119,15 +165,20 @@ pub fn keep(v: &[u64], mask: &[bool]) -> Vec<u64> {
         .collect()
 }
 
-/// The record of a job's gauges (those after its kept samples) and of its left-out samples.
-pub fn record(gauges: &mut [u64], left_out: u32) -> Option<CoreGauge> {
+/// The record of a job's finished series (their gauges and samples left out or kept slow).
+pub fn record(series: &[&Finished]) -> Option<CoreGauge> {
+    let mut gauges: Vec<u64> = series
+        .iter()
+        .flat_map(|s| s.gauges.iter().copied())
+        .collect();
     if gauges.is_empty() {
         return None;
     }
     gauges.sort_unstable();
     Some(CoreGauge {
         core_ns: gauges[gauges.len() / 2],
-        left_out,
+        left_out: series.iter().map(|s| s.left_out).sum(),
+        slow_kept: series.iter().map(|s| s.slow_kept).sum(),
     })
 }
 
@@ -138,6 +189,9 @@ pub struct CoreGauge {
     pub core_ns: u64,
     /// Samples left out for a slow core.
     pub left_out: u32,
+    /// Samples kept though taken on a slow core (too few were taken at its fast speed).
+    #[serde(default)]
+    pub slow_kept: u32,
 }
 
 /// Gauges the run's fastest core speed is taken over, at most (the latest).
@@ -176,18 +230,57 @@ mod tests {
         for _ in 0..8 {
             g.push_gauged(23_000, 8_000);
         }
-        assert_eq!(g.kept(5), vec![23_000; 8]);
-        // With too few fast ones, every sample counts.
-        assert_eq!(g.kept(9).len(), 12);
-        let (kept, mut gauges, left_out) = g.finish(5);
-        assert_eq!(kept, vec![23_000; 8]);
+        let f = g.fastest();
+        assert_eq!(f, Some(8_000));
+        assert_eq!(g.fast(f), vec![23_000; 8]);
+        // With too few fast ones, every sample is kept, and the slow ones are counted.
+        let all = g.mask(f, 9);
+        assert_eq!(all, vec![true; 12]);
+        let done = g.finish(f, 5);
+        assert_eq!(done.times, vec![23_000; 8]);
+        assert_eq!((done.left_out, done.slow_kept), (4, 0));
         assert_eq!(
-            record(&mut gauges, left_out),
+            record(&[&done]),
             Some(CoreGauge {
                 core_ns: 8_000,
-                left_out: 4
+                left_out: 4,
+                slow_kept: 0,
             })
         );
+    }
+
+    #[test]
+    fn a_series_stops_on_its_fast_samples_and_on_budget() {
+        let mut g = Gauged::default();
+        for _ in 0..20 {
+            g.push_gauged(52_000, 12_000);
+        }
+        g.push_gauged(23_000, 8_000);
+        // Twenty steady slow samples converge by themselves (below); beside one fast sample
+        // they are the slow speed, and one fast sample is not enough.
+        assert_eq!(g.stop(g.fastest(), 5, 0.02, false), None);
+        // Over budget it stops all the same, and keeps everything, the slow ones counted.
+        assert_eq!(g.stop(g.fastest(), 5, 0.02, true), Some(Stop::Time));
+        let f = g.fastest();
+        let done = g.finish(f, 5);
+        assert_eq!(
+            (done.times.len(), done.left_out, done.slow_kept),
+            (21, 0, 20)
+        );
+        // A faster gauge of another series (the dry samples) judges this one too.
+        let mut wet = Gauged::default();
+        for _ in 0..20 {
+            wet.push_gauged(52_000, 12_000);
+        }
+        assert_eq!(
+            wet.stop(wet.fastest(), 5, 0.02, false),
+            Some(Stop::Converged)
+        );
+        assert_eq!(
+            wet.stop(faster(wet.fastest(), Some(8_000)), 5, 0.02, false),
+            None
+        );
+        assert_eq!(faster(None, Some(3)), Some(3));
     }
 
     #[test]
@@ -196,10 +289,14 @@ mod tests {
         for i in 0..10 {
             g.push_gauged(1_000 + i, 8_000 + i * 50);
         }
-        let (kept, mut gauges, left_out) = g.finish(5);
-        assert_eq!((kept.len(), left_out), (10, 0));
-        assert_eq!(record(&mut gauges, 0).unwrap().core_ns, 8_250);
-        assert_eq!(record(&mut [], 0), None);
+        let f = g.fastest();
+        let done = g.finish(f, 5);
+        assert_eq!(
+            (done.times.len(), done.left_out, done.slow_kept),
+            (10, 0, 0)
+        );
+        assert_eq!(record(&[&done]).unwrap().core_ns, 8_250);
+        assert_eq!(record(&[&Finished::default()]), None);
         assert_eq!(keep(&[1, 2, 3], &[true, false, true]), vec![1, 3]);
     }
 

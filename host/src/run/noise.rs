@@ -5,7 +5,7 @@
 //! so.
 
 use crate::measure::records::Interference;
-use crate::run::gauge::CoreGauge;
+use crate::run::gauge::{CoreGauge, SLOW_CORE};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
 
@@ -263,6 +263,7 @@ pub fn judge(
         core_ns: core.map(|(g, _)| g.core_ns as f64),
         core_ratio: core.and_then(|(g, base)| Some(g.core_ns as f64 / base.filter(|&b| b > 0.0)?)),
         slow_core_samples: core.map_or(0, |(g, _)| g.left_out),
+        slow_core_kept: core.map_or(0, |(g, _)| g.slow_kept),
     };
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
@@ -293,6 +294,12 @@ pub fn judge(
         Some(format!(
             "the worker's core was slow: a fixed burst of arithmetic on it took {r:.2}x this \
              run's fastest during the samples"
+        ))
+    } else if i.slow_core_kept > 0 {
+        Some(format!(
+            "the worker's core slowed down during the job: {} of its samples were taken at \
+             over {SLOW_CORE}x its fastest gauge and kept (too few were taken at its fast speed)",
+            i.slow_core_kept
         ))
     } else if let Some(r) = i
         .compute_time_ratio
@@ -447,7 +454,11 @@ mod tests {
             memory_ns: 100.0,
             compute_ns: 1e5,
         });
-        let gauge = |core_ns, left_out| CoreGauge { core_ns, left_out };
+        let gauge = |core_ns, left_out| CoreGauge {
+            core_ns,
+            left_out,
+            slow_kept: 0,
+        };
         let judged = |core| {
             judge(
                 &before.with_speed(sp),
@@ -468,6 +479,16 @@ mod tests {
         // At its fast speed the host's slow probe (the other virtual CPU) is not a reason.
         let (_, why, _) = judged(Some((gauge(8_300, 0), Some(8_200.0))));
         assert_eq!(why, None);
+        // A core that slowed down midway, with too few fast samples to leave the slow out.
+        let mixed = CoreGauge {
+            slow_kept: 3,
+            ..gauge(8_300, 0)
+        };
+        let (i, why, _) = judged(Some((mixed, Some(8_200.0))));
+        assert_eq!(i.slow_core_kept, 3);
+        assert!(why
+            .unwrap()
+            .contains("slowed down during the job: 3 of its samples"));
         // Without a gauge the host's probe still judges.
         let (_, why, _) = judged(None);
         assert!(why.unwrap().contains("arithmetic took 1.60x"));

@@ -12,12 +12,12 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
-use crate::run::gauge::Gauged;
+use crate::run::gauge::{faster, keep, record, Gauged};
 use crate::run::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
 };
-use crate::run::sampling::{batch_for, should_stop, stationary, Stop, SOFTWARE_BUDGET_SHARE};
+use crate::run::sampling::{batch_for, stationary, Stop, SOFTWARE_BUDGET_SHARE};
 use crate::run::sandbox::Policy;
 use crate::trace;
 
@@ -324,7 +324,7 @@ pub fn render_job(
         usize::MAX
     };
     for i in 0..if no_dry { 0 } else { n.dry } {
-        if let Some(end) = should_stop(&dry.kept(keep_dry), min_dry, n.target_ci, over(3)) {
+        if let Some(end) = dry.stop(dry.fastest(), min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;
         }
@@ -354,9 +354,6 @@ pub fn render_job(
     if n.target_ci == 0.0 && dry.len() == n.dry {
         dry_end = Stop::Fixed;
     }
-    let dry_mask = dry.mask(keep_dry);
-    let prepare_ns = crate::run::gauge::keep(&prepare_ns, &dry_mask);
-    let (dry_ns, mut gauges, mut left_out) = dry.finish(keep_dry);
     stage(Stage::Render);
     // Warm-up frames, timed to choose the batch: sub-millisecond frames are timed in batches
     // of k so that each sample lasts at least BATCH_NS.
@@ -364,7 +361,7 @@ pub fn render_job(
     // adapter compiles and caches for a while): at most 30 frames or a quarter of the budget.
     // A slow renderer's cold and dry frames were its warm-up: at a tenth of the budget per
     // frame, more would leave no time for the wet samples.
-    let warmup = if slow && (no_dry || !dry_ns.is_empty()) {
+    let warmup = if slow && (no_dry || !dry.is_empty()) {
         0
     } else {
         n.warmup
@@ -392,7 +389,8 @@ pub fn render_job(
     };
     let mut wet_end = Stop::Count;
     for i in 0..n.wet {
-        if let Some(end) = should_stop(&wet.kept(keep_min), min_wet, n.target_ci, over(1)) {
+        let fastest = faster(dry.fastest(), wet.fastest());
+        if let Some(end) = wet.stop(fastest, min_wet, n.target_ci, over(1)) {
             wet_end = end;
             break;
         }
@@ -409,10 +407,12 @@ pub fn render_job(
     if n.target_ci == 0.0 && wet.len() == n.wet {
         wet_end = Stop::Fixed;
     }
-    let (wet_ns, wet_gauges, wet_left_out) = wet.finish(keep_min);
-    gauges.extend(wet_gauges);
-    left_out += wet_left_out;
-    let core = crate::run::gauge::record(&mut gauges, left_out);
+    // Both series are judged against the fastest gauge of either.
+    let fastest = faster(dry.fastest(), wet.fastest());
+    let prepare_ns = keep(&prepare_ns, &dry.mask(fastest, keep_dry));
+    let (dry, wet) = (dry.finish(fastest, keep_dry), wet.finish(fastest, keep_min));
+    let core = record(&[&dry, &wet]);
+    let (dry_ns, wet_ns) = (dry.times, wet.times);
     stage(Stage::Readback);
     let mut readback_ns = Vec::with_capacity(n.readback);
     let mut convert_ns = Vec::new();
@@ -524,8 +524,11 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     let sample_mark = format!("{}/{}/sample", job.plugin, scene.file_name);
     let mut outputs = Vec::with_capacity(batch);
     for i in 0..job.samples {
-        let kept = times.kept(keep_min);
-        if should_stop(&kept, 5, job.target_ci, started.elapsed() > budget).is_some() {
+        let over = started.elapsed() > budget;
+        if times
+            .stop(times.fastest(), 5, job.target_ci, over)
+            .is_some()
+        {
             break;
         }
         trace::mark(&format!("{sample_mark} {i}"));
@@ -542,8 +545,10 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
         times.push(ns);
     }
     drop(outputs);
-    let (times_ns, mut gauges, left_out) = times.finish(keep_min);
-    let core = crate::run::gauge::record(&mut gauges, left_out);
+    let fastest = times.fastest();
+    let times = times.finish(fastest, keep_min);
+    let core = record(&[&times]);
+    let times_ns = times.times;
     let mut vertices = 0;
     let mut triangles = 0;
     for m in last.meshes.iter() {
