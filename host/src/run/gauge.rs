@@ -94,18 +94,19 @@ impl Gauged {
             .collect()
     }
 
-    /// Whether the series stops (see [`should_stop`]), judged on its samples at the
-    /// `fastest` gauge's speed, so that a core that slowed down midway does not end it on its
-    /// slow samples; once over budget it stops when `min` samples were taken in all.
+    /// Whether the series stops (see [`should_stop`]), judged on the samples it would keep
+    /// (see [`Gauged::mask`]): once `keep_min` were taken at the `fastest` gauge's speed, a
+    /// core that slowed down does not end the series on its slow samples.
     pub(crate) fn stop(
         &self,
         fastest: Option<u64>,
+        keep_min: usize,
         min: usize,
         target: f64,
         over_budget: bool,
     ) -> Option<Stop> {
-        should_stop(&self.fast(fastest), min, target, over_budget)
-            .or_else(|| (over_budget && self.len() >= min).then_some(Stop::Time))
+        let kept = keep(&self.times, &self.mask(fastest, keep_min));
+        should_stop(&kept, min, target, over_budget)
     }
 
     /// Which samples are kept: those at the `fastest` gauge's speed when at least `keep_min`
@@ -122,9 +123,14 @@ impl Gauged {
     /// The kept samples (see [`Gauged::mask`]) and what their gauges say.
     pub fn finish(self, fastest: Option<u64>, keep_min: usize) -> Finished {
         let mask = self.mask(fastest, keep_min);
-        let slow_kept = (0..self.len())
+        let kept = mask.iter().filter(|&&k| k).count();
+        let slow = (0..self.len())
             .filter(|&i| mask[i] && self.slow(i, fastest))
-            .count() as u32;
+            .count();
+        // Under a fifth of the kept samples does not move the median; over four fifths, the
+        // median is the slow speed's (and the row's gauge says so).
+        let mixed = slow * 5 >= kept && slow * 5 <= kept * 4;
+        let slow_kept = if mixed { slow as u32 } else { 0 };
         Finished {
             times: keep(&self.times, &mask),
             gauges: keep(&self.gauges, &mask),
@@ -135,7 +141,8 @@ impl Gauged {
 }
 
 /// A finished series: its kept samples, the gauges after them, the samples left out and the
-/// kept ones taken on a slow core (too few were taken at the fast speed to leave them out).
+/// kept ones taken on a slow core (too few were taken at the fast speed to leave them out),
+/// counted where they are a fifth to four fifths of the kept ones: the median mixes speeds.
 #[derive(Debug, Default, PartialEq)]
 pub struct Finished {
     /// The kept samples, ns, in order.
@@ -250,37 +257,47 @@ mod tests {
     }
 
     #[test]
-    fn a_series_stops_on_its_fast_samples_and_on_budget() {
+    fn a_series_stops_on_the_samples_it_keeps_and_counts_a_mixture() {
         let mut g = Gauged::default();
         for _ in 0..20 {
             g.push_gauged(52_000, 12_000);
         }
         g.push_gauged(23_000, 8_000);
-        // Twenty steady slow samples converge by themselves (below); beside one fast sample
-        // they are the slow speed, and one fast sample is not enough.
-        assert_eq!(g.stop(g.fastest(), 5, 0.02, false), None);
-        // Over budget it stops all the same, and keeps everything, the slow ones counted.
-        assert_eq!(g.stop(g.fastest(), 5, 0.02, true), Some(Stop::Time));
+        // One fast sample of 21: all are kept, their median is the slow speed's, and the
+        // series converges on them.
         let f = g.fastest();
+        assert_eq!(g.stop(f, 5, 5, 0.02, false), Some(Stop::Converged));
         let done = g.finish(f, 5);
         assert_eq!(
             (done.times.len(), done.left_out, done.slow_kept),
-            (21, 0, 20)
+            (21, 0, 0)
+        );
+        // Six slow and four fast (too few to leave the slow out): a mixture, counted.
+        let mut g = Gauged::default();
+        for i in 0..10 {
+            let (ns, gauge) = if i < 6 {
+                (52_000, 12_000)
+            } else {
+                (23_000, 8_000)
+            };
+            g.push_gauged(ns + i, gauge);
+        }
+        let f = g.fastest();
+        assert_eq!(g.stop(f, 5, 5, 0.02, false), None);
+        assert_eq!(g.stop(f, 5, 5, 0.02, true), Some(Stop::Time));
+        let done = g.finish(f, 5);
+        assert_eq!(
+            (done.times.len(), done.left_out, done.slow_kept),
+            (10, 0, 6)
         );
         // A faster gauge of another series (the dry samples) judges this one too.
         let mut wet = Gauged::default();
         for _ in 0..20 {
             wet.push_gauged(52_000, 12_000);
         }
-        assert_eq!(
-            wet.stop(wet.fastest(), 5, 0.02, false),
-            Some(Stop::Converged)
-        );
-        assert_eq!(
-            wet.stop(faster(wet.fastest(), Some(8_000)), 5, 0.02, false),
-            None
-        );
-        assert_eq!(faster(None, Some(3)), Some(3));
+        let done = wet.finish(faster(None, Some(8_000)), usize::MAX);
+        assert_eq!((done.left_out, done.slow_kept), (0, 0));
+        assert_eq!(faster(Some(9), Some(3)), Some(3));
     }
 
     #[test]

@@ -324,7 +324,7 @@ pub fn render_job(
         usize::MAX
     };
     for i in 0..if no_dry { 0 } else { n.dry } {
-        if let Some(end) = dry.stop(dry.fastest(), min_dry, n.target_ci, over(3)) {
+        if let Some(end) = dry.stop(dry.fastest(), keep_dry, min_dry, n.target_ci, over(3)) {
             dry_end = end;
             break;
         }
@@ -390,7 +390,7 @@ pub fn render_job(
     let mut wet_end = Stop::Count;
     for i in 0..n.wet {
         let fastest = faster(dry.fastest(), wet.fastest());
-        if let Some(end) = wet.stop(fastest, min_wet, n.target_ci, over(1)) {
+        if let Some(end) = wet.stop(fastest, keep_min, min_wet, n.target_ci, over(1)) {
             wet_end = end;
             break;
         }
@@ -526,7 +526,7 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     for i in 0..job.samples {
         let over = started.elapsed() > budget;
         if times
-            .stop(times.fastest(), 5, job.target_ci, over)
+            .stop(times.fastest(), keep_min, 5, job.target_ci, over)
             .is_some()
         {
             break;
