@@ -61,7 +61,7 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
         .iter()
         .filter(|r| {
             r.noisy.as_deref().is_some_and(|n| {
-                n.starts_with("the machine was slow") || n.starts_with("the worker's core was slow")
+                n.starts_with("the machine was slow") || n.starts_with("the worker's core")
             })
         })
         .count();

@@ -297,8 +297,8 @@ pub fn judge(
         ))
     } else if i.slow_core_kept > 0 {
         Some(format!(
-            "the worker's core slowed down during the job: {} of its samples were taken at \
-             over {SLOW_CORE}x its fastest gauge and kept (too few were taken at its fast speed)",
+            "the worker's core slowed down during the job: {} of its samples taken at over \
+             {SLOW_CORE}x its fastest gauge were kept (too few were taken at its fast speed)",
             i.slow_core_kept
         ))
     } else if let Some(r) = i
