@@ -16,6 +16,17 @@ use crate::run::sampling::{should_stop, Stop};
 /// core (the gauge is steady to a few percent; a slow core takes 1.5 to 2x).
 pub const SLOW_CORE: f64 = 1.25;
 
+/// The fewest fast samples a series keeps before it leaves its slow ones out: `min` with
+/// adaptive sampling (`target_ci` above 0), never with fixed counts (every sample asked for is
+/// kept).
+pub fn keep_floor(target_ci: f64, min: usize) -> usize {
+    if target_ci > 0.0 {
+        min
+    } else {
+        usize::MAX
+    }
+}
+
 /// A fixed burst of arithmetic on this thread (eight independent multiply-add chains, about
 /// 8 us on a 2-core EPYC virtual machine at its fast speed), ns.
 pub fn core_gauge() -> u64 {
@@ -61,6 +72,7 @@ impl Gauged {
     }
 
     /// Records a sample with its gauge (tests).
+    #[cfg(test)]
     pub fn push_gauged(&mut self, ns: u64, gauge_ns: u64) {
         self.times.push(ns);
         self.gauges.push(gauge_ns);
@@ -84,14 +96,6 @@ impl Gauged {
     /// Whether sample `i` was taken on a core slower than `fastest` allows.
     fn slow(&self, i: usize, fastest: Option<u64>) -> bool {
         fastest.is_some_and(|f| self.gauges[i] as f64 > f as f64 * SLOW_CORE)
-    }
-
-    /// The samples taken at the `fastest` gauge's speed (within [`SLOW_CORE`]).
-    pub fn fast(&self, fastest: Option<u64>) -> Vec<u64> {
-        (0..self.len())
-            .filter(|&i| !self.slow(i, fastest))
-            .map(|i| self.times[i])
-            .collect()
     }
 
     /// Whether the series stops (see [`should_stop`]), judged on the samples it would keep
@@ -239,7 +243,6 @@ mod tests {
         }
         let f = g.fastest();
         assert_eq!(f, Some(8_000));
-        assert_eq!(g.fast(f), vec![23_000; 8]);
         // With too few fast ones, every sample is kept, and the slow ones are counted.
         let all = g.mask(f, 9);
         assert_eq!(all, vec![true; 12]);

@@ -12,7 +12,7 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
-use crate::run::gauge::{faster, keep, record, Gauged};
+use crate::run::gauge::{faster, keep, keep_floor, record, Gauged};
 use crate::run::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
@@ -318,11 +318,7 @@ pub fn render_job(
     let dry_batch = batch_for(&[cold_prepare_ns + cold_render_ns]);
     // As wet samples are, each gauged (see below).
     let mut dry = Gauged::with_capacity(n.dry);
-    let keep_dry = if n.target_ci > 0.0 {
-        min_dry
-    } else {
-        usize::MAX
-    };
+    let keep_dry = keep_floor(n.target_ci, min_dry);
     for i in 0..if no_dry { 0 } else { n.dry } {
         if let Some(end) = dry.stop(dry.fastest(), keep_dry, min_dry, n.target_ci, over(3)) {
             dry_end = end;
@@ -382,11 +378,7 @@ pub fn render_job(
     // Each wet sample is followed by a gauge of the core; with adaptive sampling, samples
     // taken while the core ran slow are left out (fixed counts keep every frame asked for).
     let mut wet = Gauged::with_capacity(n.wet);
-    let keep_min = if n.target_ci > 0.0 {
-        min_wet
-    } else {
-        usize::MAX
-    };
+    let keep_min = keep_floor(n.target_ci, min_wet);
     let mut wet_end = Stop::Count;
     for i in 0..n.wet {
         let fastest = faster(dry.fastest(), wet.fastest());
@@ -520,7 +512,7 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
     // batch are freed after its clock stops.
     let batch = batch_for(&warm_ns) as usize;
     let mut times = Gauged::with_capacity(job.samples);
-    let keep_min = if job.target_ci > 0.0 { 5 } else { usize::MAX };
+    let keep_min = keep_floor(job.target_ci, 5);
     let sample_mark = format!("{}/{}/sample", job.plugin, scene.file_name);
     let mut outputs = Vec::with_capacity(batch);
     for i in 0..job.samples {
