@@ -90,17 +90,58 @@ pub struct ScalingPoint {
     pub median_ms: f64,
     /// Measured under interference (`noisy`): left out of the fits while 3 others remain.
     pub noisy: bool,
+    /// The worker's core speed during the point, over the run's fastest (its gauge's ratio).
+    pub core_ratio: Option<f64>,
 }
 
-/// The points a fit uses: those not measured under interference when at least 3 are, else
-/// all of them (on a machine busy throughout, a fit of noisy points beats none).
-fn usable<'a>(points: impl Iterator<Item = &'a ScalingPoint> + Clone) -> Vec<&'a ScalingPoint> {
+/// The points a fit uses: those not measured under interference when at least 3 are. Else
+/// the most points measured at one core speed (gauges within `one_speed` of each other,
+/// the faster group on a tie) when at least 3 are: in a slow stretch the line is the slow
+/// core's, but one line, not two speeds bent into one. Else all of them (on a machine busy
+/// throughout, a fit of noisy points beats none).
+fn usable<'a>(
+    points: impl Iterator<Item = &'a ScalingPoint> + Clone,
+    one_speed: f64,
+) -> Vec<&'a ScalingPoint> {
     let clean: Vec<&ScalingPoint> = points.clone().filter(|p| !p.noisy).collect();
     if clean.len() >= 3 {
-        clean
-    } else {
-        points.collect()
+        return clean;
     }
+    let mut speeds: Vec<f64> = points.clone().filter_map(|p| p.core_ratio).collect();
+    speeds.sort_by(f64::total_cmp);
+    // The fastest speed of the largest group within one_speed of it.
+    let group = (0..speeds.len())
+        .map(|i| {
+            let n = speeds[i..]
+                .iter()
+                .take_while(|&&r| r <= speeds[i] * one_speed)
+                .count();
+            (n, speeds[i])
+        })
+        .fold(None, |best: Option<(usize, f64)>, g| match best {
+            Some(b) if b.0 >= g.0 => Some(b),
+            _ => Some(g),
+        });
+    if let Some((n, from)) = group.filter(|g| g.0 >= 3) {
+        let one: Vec<&ScalingPoint> = points
+            .clone()
+            .filter(|p| {
+                p.core_ratio
+                    .is_some_and(|r| r >= from && r <= from * one_speed)
+            })
+            .collect();
+        debug_assert_eq!(one.len(), n);
+        return one;
+    }
+    points.collect()
+}
+
+/// The median core speed of the points a fit used (over the run's fastest), where they had
+/// gauges.
+fn core_of(points: &[&ScalingPoint]) -> Option<f64> {
+    let mut v: Vec<f64> = points.iter().filter_map(|p| p.core_ratio).collect();
+    v.sort_by(f64::total_cmp);
+    v.get(v.len() / 2).copied()
 }
 
 /// A fitted line of one (plugin, primitive, series).
@@ -117,12 +158,18 @@ pub struct ScalingFit {
     pub x: String,
     /// The line (slope in ms per unit of x, intercept in ms).
     pub fit: LineFit,
+    /// The worker's core speed over the run's fastest at the median fitted point: over
+    /// the slow-core ratio, the line was measured in a slow stretch (its slope is the slow
+    /// core's).
+    #[serde(default)]
+    pub core_ratio: Option<f64>,
 }
 
 /// Fits time against primitive count per (plugin, primitive) for the low series (n <= 1000),
 /// the high series (n >= 1000) and all points, and time against output triangles and vertices
-/// over the points that made some.
-pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
+/// over the points that made some. `one_speed`: how far apart two gauges of the worker's core
+/// may be and still count as one speed (see `usable`).
+pub fn scaling_fits(points: &[ScalingPoint], one_speed: f64) -> Vec<ScalingFit> {
     let mut keys: Vec<(String, String)> = points
         .iter()
         .map(|p| (p.plugin.clone(), p.primitive.clone()))
@@ -142,11 +189,11 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
             ("all", 0, usize::MAX),
         ];
         for (name, lo, hi) in series {
-            let pts: Vec<(f64, f64)> =
-                usable(of.iter().copied().filter(|p| (lo..=hi).contains(&p.n)))
-                    .iter()
-                    .map(|p| (p.n as f64, p.median_ms))
-                    .collect();
+            let used = usable(
+                of.iter().copied().filter(|p| (lo..=hi).contains(&p.n)),
+                one_speed,
+            );
+            let pts: Vec<(f64, f64)> = used.iter().map(|p| (p.n as f64, p.median_ms)).collect();
             if let Some(fit) = fit_line(&pts) {
                 out.push(ScalingFit {
                     plugin: plugin.clone(),
@@ -154,6 +201,7 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
                     series: name.to_string(),
                     x: "primitives".into(),
                     fit,
+                    core_ratio: core_of(&used),
                 });
             }
         }
@@ -167,7 +215,8 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
             };
             // A call that made none has no cost per triangle: the thesis' quads at 99,856
             // flatten to one segment each at tolerance 0.1, zero area, no triangles.
-            let pts: Vec<(f64, f64)> = usable(of.iter().copied().filter(|p| units(p) > 0))
+            let used = usable(of.iter().copied().filter(|p| units(p) > 0), one_speed);
+            let pts: Vec<(f64, f64)> = used
                 .iter()
                 .map(|p| (units(p) as f64, p.median_ms))
                 .collect();
@@ -178,6 +227,7 @@ pub fn scaling_fits(points: &[ScalingPoint]) -> Vec<ScalingFit> {
                     series: "all".into(),
                     x: x.into(),
                     fit,
+                    core_ratio: core_of(&used),
                 });
             }
         }
@@ -239,6 +289,47 @@ mod tests {
     }
 
     #[test]
+    fn a_series_measured_in_a_slow_stretch_is_fitted_at_one_core_speed() {
+        // 1 us per primitive at the fast core, 2 us in a slow stretch; every point noisy
+        // but the last two. The four slow ones make one line, not the two speeds bent in one.
+        let points: Vec<ScalingPoint> = [1000, 2000, 5000, 10_000, 20_000, 50_000]
+            .iter()
+            .map(|&n| {
+                let slow = n <= 10_000;
+                ScalingPoint {
+                    plugin: "p".into(),
+                    primitive: "quad".into(),
+                    n,
+                    triangles: n,
+                    vertices: 3 * n,
+                    median_ms: n as f64 * if slow { 2e-3 } else { 1e-3 },
+                    noisy: slow,
+                    core_ratio: Some(if slow { 1.9 + n as f64 * 1e-6 } else { 1.0 }),
+                }
+            })
+            .collect();
+        let fits = scaling_fits(&points, 1.25);
+        let high = fits
+            .iter()
+            .find(|f| f.series == "high" && f.x == "primitives")
+            .unwrap();
+        assert_eq!(high.fit.n, 4);
+        assert!((high.fit.slope - 2e-3).abs() < 1e-9 && high.fit.r2 > 0.999_999);
+        assert!(high.core_ratio.unwrap() > 1.25);
+        // Without gauges (older rows), every point is fitted.
+        let bare: Vec<ScalingPoint> = points
+            .into_iter()
+            .map(|p| ScalingPoint {
+                core_ratio: None,
+                ..p
+            })
+            .collect();
+        let fits = scaling_fits(&bare, 1.25);
+        let high = fits.iter().find(|f| f.series == "high").unwrap();
+        assert_eq!((high.fit.n, high.core_ratio), (6, None));
+    }
+
+    #[test]
     fn a_point_without_triangles_stays_out_of_the_per_triangle_fit_only() {
         // 10 us per triangle, two triangles per primitive; the largest call made none.
         let mut points: Vec<ScalingPoint> = [10, 100, 1000, 10_000]
@@ -251,6 +342,7 @@ mod tests {
                 vertices: 4 * n,
                 median_ms: 0.02 * n as f64,
                 noisy: false,
+                core_ratio: None,
             })
             .collect();
         points.push(ScalingPoint {
@@ -260,7 +352,7 @@ mod tests {
         });
         points[4].n = 100_000;
         points[4].vertices = 200_000;
-        let fits = scaling_fits(&points);
+        let fits = scaling_fits(&points, 1.25);
         let by = |series: &str, x: &str| {
             fits.iter()
                 .find(|f| f.series == series && f.x == x)

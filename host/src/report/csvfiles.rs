@@ -242,6 +242,7 @@ pub fn scaling_points(rows: &[Row]) -> Vec<ScalingPoint> {
                 vertices: r.vertices?,
                 median_ms: r.tessellate.as_ref()?.median / 1e6,
                 noisy: r.noisy.is_some(),
+                core_ratio: r.interference.as_ref().and_then(|i| i.core_ratio),
             })
         })
         .collect()
@@ -408,7 +409,7 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         }
         w.flush()?;
     }
-    let fits = scaling_fits(&scaling_points(rows));
+    let fits = scaling_fits(&scaling_points(rows), crate::run::gauge::SLOW_CORE);
     if fits.is_empty() {
         return Ok(());
     }
@@ -424,6 +425,7 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         "intercept_ms",
         "intercept_ci_ms",
         "r2",
+        "core_ratio",
     ])?;
     for f in fits {
         w.write_record([
@@ -437,6 +439,7 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
             format!("{:.6}", f.fit.intercept),
             format!("{:.6}", f.fit.intercept_ci),
             format!("{:.6}", f.fit.r2),
+            f.core_ratio.map(|r| format!("{r:.3}")).unwrap_or_default(),
         ])?;
     }
     w.flush()
@@ -480,7 +483,8 @@ mod tests {
                 )
             })
             .collect();
-        let fits = crate::analyze::fit::scaling_fits(&scaling_points(&rows));
+        let fits =
+            crate::analyze::fit::scaling_fits(&scaling_points(&rows), crate::run::gauge::SLOW_CORE);
         let high = fits
             .iter()
             .find(|f| f.series == "high" && f.x == "primitives")
@@ -492,7 +496,8 @@ mod tests {
             .iter()
             .map(|&n| point(n, n as f64 * 1e-3, true))
             .collect();
-        let fits = crate::analyze::fit::scaling_fits(&scaling_points(&busy));
+        let fits =
+            crate::analyze::fit::scaling_fits(&scaling_points(&busy), crate::run::gauge::SLOW_CORE);
         assert!(fits.iter().any(|f| f.series == "high" && f.fit.n == 3));
     }
 }

@@ -27,6 +27,9 @@ pub struct FileReporter {
     /// `frames.csv` is then rebuilt from the final rows at the end).
     written: std::collections::HashSet<crate::run::protocol::JobId>,
     rewritten: bool,
+    /// Rows judged again at the run's end ([`Event::Rejudged`]): each replaces its job's last
+    /// line of `measurements.jsonl` when the run finishes.
+    rejudged: BTreeMap<u64, Row>,
 }
 
 impl FileReporter {
@@ -57,6 +60,7 @@ impl FileReporter {
             error: None,
             written: done.iter().map(|r| r.label.job).collect(),
             rewritten: false,
+            rejudged: BTreeMap::new(),
         };
         for row in done {
             me.write_frames(row)?;
@@ -103,6 +107,40 @@ impl FileReporter {
             Some(f) => f.flush(),
             None => Ok(()),
         }
+    }
+
+    /// Replaces the last line of each rejudged job in `measurements.jsonl` with its final row
+    /// (one line per job stays one line per job), by writing the file anew and renaming it.
+    fn apply_rejudged(&mut self) -> std::io::Result<()> {
+        if self.rejudged.is_empty() {
+            return Ok(());
+        }
+        self.jsonl.flush()?;
+        let path = self.run_dir.join("measurements.jsonl");
+        let text = std::fs::read_to_string(&path)?;
+        let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+        let job_of = |line: &str| {
+            serde_json::from_str::<serde_json::Value>(line)
+                .ok()?
+                .get("job")?
+                .as_u64()
+        };
+        for (job, row) in std::mem::take(&mut self.rejudged) {
+            if let Some(k) = lines.iter().rposition(|l| job_of(l) == Some(job)) {
+                lines[k] = serde_json::to_string(&row)?;
+            }
+        }
+        let tmp = self.run_dir.join("measurements.jsonl.tmp");
+        let mut f = BufWriter::new(File::create(&tmp)?);
+        for l in &lines {
+            f.write_all(l.as_bytes())?;
+            f.write_all(b"\n")?;
+        }
+        f.flush()?;
+        f.get_ref().sync_data()?;
+        std::fs::rename(&tmp, &path)?;
+        self.jsonl = BufWriter::new(File::options().append(true).open(&path)?);
+        Ok(())
     }
 
     fn write_row(&mut self, row: &Row) -> std::io::Result<()> {
@@ -268,6 +306,9 @@ pub fn write_profile_csv(path: &Path, lines: &[ProfileLine<'_>]) -> std::io::Res
 impl Reporter for FileReporter {
     fn event(&mut self, event: &Event<'_>) {
         match event {
+            Event::Rejudged { row } => {
+                self.rejudged.insert(row.label.job.0, (*row).clone());
+            }
             Event::JobFinished { row } => {
                 let r = self.write_row(row);
                 self.note(r);
@@ -277,6 +318,8 @@ impl Reporter for FileReporter {
                 self.note(r);
             }
             Event::RunFinished { rows, .. } => {
+                let r = self.apply_rejudged();
+                self.note(r);
                 if self.rewritten {
                     let r = self.rebuild_frames(rows);
                     self.note(r);
@@ -294,5 +337,47 @@ impl Reporter for FileReporter {
             }
             _ => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::{JobLabel, Status, Suite};
+
+    #[test]
+    fn a_rejudged_row_replaces_its_jobs_line_and_the_others_stay() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut files = FileReporter::create(dir.path()).unwrap();
+        let rows: Vec<Row> = (0..3)
+            .map(|k| {
+                let label = JobLabel::for_test(k, "p", &format!("s{k}.svg"), Suite::Render);
+                Row::failed(label, &Status::Ok, None)
+            })
+            .collect();
+        for row in &rows {
+            files.event(&Event::JobFinished { row });
+        }
+        let mut again = rows[1].clone();
+        again.noisy = Some("the worker's core was slow".into());
+        files.event(&Event::Rejudged { row: &again });
+        let done = [rows[0].clone(), again, rows[2].clone()];
+        files.event(&Event::RunFinished {
+            rows: &done,
+            interrupted: false,
+        });
+        assert_eq!(files.error, None);
+        let text = std::fs::read_to_string(dir.path().join("measurements.jsonl")).unwrap();
+        assert_eq!(text.lines().count(), 3, "one line per job");
+        let back = crate::report::read_rows(&dir.path().join("measurements.jsonl")).unwrap();
+        let noisy: Vec<bool> = back.iter().map(|r| r.noisy.is_some()).collect();
+        assert_eq!(noisy, vec![false, true, false]);
+        // Rows written after the rewrite still land in the file.
+        let label = JobLabel::for_test(3, "p", "s3.svg", Suite::Render);
+        files.event(&Event::JobFinished {
+            row: &Row::failed(label, &Status::Ok, None),
+        });
+        let text = std::fs::read_to_string(dir.path().join("measurements.jsonl")).unwrap();
+        assert_eq!(text.lines().count(), 4);
     }
 }

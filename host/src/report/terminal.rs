@@ -170,7 +170,7 @@ pub fn result_tables(rows: &[Row]) -> Vec<ResultTable> {
     if has(crate::measure::Suite::Scaling) {
         add(
             "Scaling",
-            "scaling: tessellation time against primitive count (lines fitted to the median times)",
+            "scaling: tessellation time against primitive count (lines fitted to the median times, at one core speed; core Nx: every point measured at N times the run's fastest core)",
             fits_table(rows),
         );
     }
@@ -339,7 +339,7 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
         "us/vertex",
         "thesis (lyon)",
     ]);
-    let fits = scaling_fits(&scaling_points(rows));
+    let fits = scaling_fits(&scaling_points(rows), crate::run::gauge::SLOW_CORE);
     for f in fits
         .iter()
         .filter(|f| f.x == "primitives" && f.series != "all")
@@ -365,7 +365,10 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
             f.series.clone(),
             format!("{:.4} ± {:.4}", f.fit.slope * 1e3, f.fit.slope_ci * 1e3),
             format!("{:+.4} ± {:.4}", f.fit.intercept, f.fit.intercept_ci),
-            format!("{:.4}", f.fit.r2),
+            match f.core_ratio.filter(|&r| r > crate::run::gauge::SLOW_CORE) {
+                Some(r) => format!("{:.4} (core {r:.2}x)", f.fit.r2),
+                None => format!("{:.4}", f.fit.r2),
+            },
             per("triangles"),
             per("vertices"),
             thesis,
@@ -527,6 +530,8 @@ impl Reporter for TerminalReporter {
                 }
                 self.bar.inc(1)
             }
+            // The tables at the end show the final rows.
+            Event::Rejudged { .. } => {}
             Event::Monitored { row, samples } => {
                 if let Some((scene, by)) = &mut self.cpu_table {
                     if &row.label.scene == scene && row.label.suite == crate::measure::Suite::Render

@@ -23,7 +23,7 @@ type Measured = (f64, f64, f64, f64);
 /// primitives, each over its own range), with the slopes and r² in the legend; the thesis' own lines dashed beside its primitives. Nothing
 /// without scaling rows.
 pub fn scaling_chart(path: &Path, rows: &[Row]) -> Result<bool, String> {
-    let fits = scaling_fits(&scaling_points(rows));
+    let fits = scaling_fits(&scaling_points(rows), crate::run::gauge::SLOW_CORE);
     // (plugin, primitive) -> (n, median, low, high) in ms.
     let mut series: BTreeMap<(String, String), Vec<Measured>> = BTreeMap::new();
     for r in rows

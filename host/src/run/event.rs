@@ -30,6 +30,12 @@ pub enum Event<'a> {
         /// Why: `sitting 2 of 3`, `noisy`.
         why: String,
     },
+    /// A finished row's noise verdict changed when the run's end judged its worker's core
+    /// against the whole run's fastest speed; the row replaces the one reported before.
+    Rejudged {
+        /// The row.
+        row: &'a Row,
+    },
     /// A job's monitors were sampled (sent just before its `JobFinished`).
     Monitored {
         /// The job's row.

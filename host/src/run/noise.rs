@@ -5,6 +5,7 @@
 //! so.
 
 use crate::measure::records::Interference;
+use crate::measure::Row;
 use crate::run::gauge::{CoreGauge, SLOW_CORE};
 use std::sync::{Mutex, OnceLock};
 use std::time::{Duration, Instant};
@@ -290,7 +291,16 @@ pub fn judge(
             "the machine was slow: memory latency {r:.2}x this run's median before and after \
              the job"
         ))
-    } else if let Some(r) = i.core_ratio.filter(|&r| r > MACHINE_SLOW) {
+    } else {
+        core_or_drift(&i, wet_ns)
+    };
+    (i, why, measured || by_context)
+}
+
+/// The last reasons of [`judge`]'s chain: the worker's core (slow over the run's fastest, or
+/// slow samples kept), the host's burst where the worker had no gauge, then drift.
+fn core_or_drift(i: &Interference, wet_ns: &[u64]) -> Option<String> {
+    if let Some(r) = i.core_ratio.filter(|&r| r > MACHINE_SLOW) {
         Some(format!(
             "the worker's core was slow: a fixed burst of arithmetic on it took {r:.2}x this \
              run's fastest during the samples"
@@ -311,8 +321,44 @@ pub fn judge(
         ))
     } else {
         drift(wet_ns)
-    };
-    (i, why, measured || by_context)
+    }
+}
+
+/// Judges every gauged row's core again against the whole run's fastest speed (the 10th
+/// percentile of its jobs' gauges, from 8 of them), where each was judged against the jobs
+/// before it: a run that started in a slow stretch judged its first jobs against that. A
+/// row's reason changes only where it came from the core or drift (a busy machine's stands).
+/// Returns the indices of the rows whose verdict changed, and the fast speed, ns.
+pub fn rejudge_cores(rows: &mut [Row]) -> (Vec<usize>, Option<f64>) {
+    let mut gauges: Vec<f64> = rows
+        .iter()
+        .filter(|r| !r.is_reused())
+        .filter_map(|r| r.interference.as_ref()?.core_ns)
+        .collect();
+    if gauges.len() < 8 {
+        return (Vec::new(), None);
+    }
+    gauges.sort_by(f64::total_cmp);
+    let base = gauges[gauges.len() / 10];
+    let mut changed = Vec::new();
+    for (k, row) in rows.iter_mut().enumerate() {
+        let Some(i) = row.interference.as_mut() else {
+            continue;
+        };
+        let Some(core) = i.core_ns.filter(|_| base > 0.0) else {
+            continue;
+        };
+        let was = core_or_drift(i, &row.frames_ns);
+        i.core_ratio = Some(core / base);
+        if row.noisy == was {
+            let now = core_or_drift(i, &row.frames_ns);
+            if now != row.noisy {
+                row.noisy = now;
+                changed.push(k);
+            }
+        }
+    }
+    (changed, Some(base))
 }
 
 /// The faster of the probes before and after a job, by `metric`.
@@ -386,6 +432,39 @@ mod tests {
         // A long busy job is noisy, and busy, by itself.
         let (_, why, busy) = judge(&at(t, 0, 0), &at(t, 200, 150), &[], false, None, None);
         assert!(why.unwrap().contains("75% of a core") && busy);
+    }
+
+    #[test]
+    fn rows_are_judged_again_against_the_whole_runs_fastest_core() {
+        use crate::measure::{JobLabel, Status, Suite};
+        // A run that began in a slow stretch (gauge 12 us) and went fast (8 us) after its
+        // first 10 jobs: those were judged against each other, clean. One row stays noisy for
+        // other processes, whatever its core.
+        let mut rows: Vec<Row> = (0..30)
+            .map(|k| {
+                let label = JobLabel::for_test(k, "p", &format!("s{k}"), Suite::Render);
+                let mut row = Row::failed(label, &Status::Ok, None);
+                let mut i = Interference::for_test();
+                i.core_ns = Some(if k < 10 { 12_000.0 } else { 8_000.0 });
+                i.core_ratio = Some(1.0);
+                row.interference = Some(i);
+                row
+            })
+            .collect();
+        rows[3].noisy = Some("other processes used 80% of a core during the job".into());
+        let (changed, base) = rejudge_cores(&mut rows);
+        assert_eq!(base, Some(8_000.0));
+        assert_eq!(changed, vec![0, 1, 2, 4, 5, 6, 7, 8, 9]);
+        assert!(rows[0].noisy.as_deref().unwrap().contains("took 1.50x"));
+        assert!(rows[3]
+            .noisy
+            .as_deref()
+            .unwrap()
+            .starts_with("other processes"));
+        assert_eq!(rows[3].interference.as_ref().unwrap().core_ratio, Some(1.5));
+        assert!(rows[10..].iter().all(|r| r.noisy.is_none()));
+        // Judged again, nothing changes.
+        assert!(rejudge_cores(&mut rows).0.is_empty());
     }
 
     #[test]

@@ -4,6 +4,7 @@
 mod audit;
 mod job;
 mod remeasure;
+use remeasure::rejudge;
 mod handle;
 
 pub use audit::frame_hash;
@@ -594,11 +595,15 @@ impl<'a> Runner<'a> {
             reporter.event(&Event::JobFinished { row: &row });
             rows.push(row);
         }
+        rejudge(&mut rows, reporter);
         if self.options.sittings > 1 && !interrupted {
             interrupted = self.more_sittings(jobs, &mut rows, reporter);
         }
         if self.options.remeasure_noisy && !interrupted {
             interrupted = self.remeasure(jobs, &mut rows, reporter);
+        }
+        if self.options.sittings > 1 || self.options.remeasure_noisy {
+            rejudge(&mut rows, reporter);
         }
         for (_, mut w) in self.workers.drain() {
             let _ = w.send(&Request::Exit);

@@ -6,6 +6,9 @@
 //! A clean second measurement replaces the first (and the rows that reuse it, such as the
 //! sweep's default point); a noisy one leaves the first standing. Either way the row says so
 //! in `remeasured`, and `measurements.jsonl` gets the final row as a later line for the job.
+//!
+//! Before either, and again after, [`rejudge`] judges every row's core against the whole
+//! run's fastest speed.
 
 use super::Runner;
 use crate::measure::Row;
@@ -135,5 +138,29 @@ fn report_with_reusers(jobs: &[Job], rows: &mut [Row], i: usize, reporter: &mut 
         let row = rows[i].reused_as(&reuser.label);
         reporter.event(&Event::JobFinished { row: &row });
         rows[k] = row;
+    }
+}
+
+/// Judges the rows' cores again against the whole run's fastest speed
+/// ([`crate::run::noise::rejudge_cores`]), reports each row whose verdict changed, and says how
+/// many became noisy or clean in one line.
+pub(super) fn rejudge(rows: &mut [Row], reporter: &mut dyn Reporter) {
+    let before: Vec<bool> = rows.iter().map(|r| r.noisy.is_some()).collect();
+    let (changed, base) = crate::run::noise::rejudge_cores(rows);
+    for &k in &changed {
+        reporter.event(&Event::Rejudged { row: &rows[k] });
+    }
+    let now = |k: &&usize| rows[**k].noisy.is_some();
+    let flagged = changed.iter().filter(|k| !before[**k] && now(k)).count();
+    let cleared = changed.iter().filter(|k| before[**k] && !now(k)).count();
+    if let (Some(base), true) = (base, flagged + cleared > 0) {
+        reporter.event(&Event::Warned {
+            message: &format!(
+                "noise: judged again against the whole run's fastest core ({:.1} us a burst; \
+                 each job was judged against the jobs before it): {flagged} more rows noisy, \
+                 {cleared} no longer",
+                base / 1000.0
+            ),
+        });
     }
 }
