@@ -57,7 +57,8 @@ pub struct Interference {
     /// speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub core_ns: Option<f64>,
-    /// `core_ns` over the run's fast core speed (the 10th percentile of its jobs so far).
+    /// `core_ns` over the run's fast core speed (the 2nd percentile of its jobs' gauges: of
+    /// those so far as the job ends, of the whole run's once it is done).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub core_ratio: Option<f64>,
     /// Samples left out because the core ran slow while they were taken (its gauge over

@@ -41,7 +41,8 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
             .collect()
     };
     let core = of(|i| i.core_ns);
-    let (mut probes, what) = if core.len() >= 8 {
+    let gauged = core.len() >= 8;
+    let (mut probes, what) = if gauged {
         (
             core,
             "the workers' cores: a burst of arithmetic after each sample took",
@@ -56,7 +57,12 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
         return None;
     }
     probes.sort_by(f64::total_cmp);
-    let (fastest, median) = (probes[0], probes[probes.len() / 2]);
+    // The gauges' fast speed is the one their rows were judged against.
+    let fastest = match gauged {
+        true => crate::run::gauge::fast_of(&probes)?,
+        false => probes[0],
+    };
+    let median = probes[probes.len() / 2];
     let slow = rows
         .iter()
         .filter(|r| {

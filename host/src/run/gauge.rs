@@ -208,16 +208,25 @@ pub struct CoreGauge {
 /// Gauges the run's fastest core speed is taken over, at most (the latest).
 const HISTORY: usize = 4096;
 
-/// The run's fast core speed after its jobs so far: the 10th percentile of their gauges
-/// (`None` under 8 of them). Records `core_ns`, this job's, for the jobs to come.
+/// The fast core speed of jobs' gauges, sorted: the 2nd percentile (the fastest of fewer than
+/// 50; of more, the fastest but for a rare odd one). A gauge is not read faster than the core
+/// runs, and a run may spend most of its time in a slow stretch: a median or a 10th percentile
+/// would take that stretch's speed for the fast one.
+pub fn fast_of(sorted: &[f64]) -> Option<f64> {
+    sorted.get(sorted.len() / 50).copied()
+}
+
+/// The run's fast core speed after its jobs so far ([`fast_of`] their gauges; `None` under
+/// 8 of them). Records `core_ns`, this job's, for the jobs to come.
 pub fn baseline(core_ns: Option<u64>) -> Option<f64> {
     static GAUGES: Mutex<Vec<u64>> = Mutex::new(Vec::new());
     let mut h = GAUGES.lock().unwrap_or_else(|e| e.into_inner());
     let base = (h.len() >= 8).then(|| {
-        let mut v = h.clone();
-        v.sort_unstable();
-        v[v.len() / 10] as f64
+        let mut v: Vec<f64> = h.iter().map(|&g| g as f64).collect();
+        v.sort_by(f64::total_cmp);
+        fast_of(&v)
     });
+    let base = base.flatten();
     if let Some(g) = core_ns {
         if h.len() == HISTORY {
             h.remove(0);
@@ -230,6 +239,18 @@ pub fn baseline(core_ns: Option<u64>) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_fast_speed_of_a_run_mostly_in_a_slow_stretch_is_its_fast_jobs() {
+        // 90 jobs at 12 us and 10 at 8 us: a 10th percentile would read 12 us.
+        let mut v: Vec<f64> = [vec![12_000.0; 90], vec![8_000.0; 10]].concat();
+        v.sort_by(f64::total_cmp);
+        assert_eq!(fast_of(&v), Some(8_000.0));
+        // One odd reading under the rest does not set it, among 50 or more.
+        v[0] = 1_000.0;
+        assert_eq!(fast_of(&v), Some(8_000.0));
+        assert_eq!(fast_of(&[]), None);
+    }
 
     #[test]
     fn samples_on_a_slow_core_are_left_out_while_enough_remain() {

@@ -324,8 +324,8 @@ fn core_or_drift(i: &Interference, wet_ns: &[u64]) -> Option<String> {
     }
 }
 
-/// Judges every gauged row's core again against the whole run's fastest speed (the 10th
-/// percentile of its jobs' gauges, from 8 of them), where each was judged against the jobs
+/// Judges every gauged row's core again against the whole run's fastest speed
+/// ([`crate::run::gauge::fast_of`] its jobs' gauges, from 8 of them), where each was judged against the jobs
 /// before it: a run that started in a slow stretch judged its first jobs against that. A
 /// row's reason changes only where it came from the core or drift (a busy machine's stands).
 /// Returns the indices of the rows whose verdict changed, and the fast speed, ns.
@@ -339,7 +339,9 @@ pub fn rejudge_cores(rows: &mut [Row]) -> (Vec<usize>, Option<f64>) {
         return (Vec::new(), None);
     }
     gauges.sort_by(f64::total_cmp);
-    let base = gauges[gauges.len() / 10];
+    let Some(base) = crate::run::gauge::fast_of(&gauges) else {
+        return (Vec::new(), None);
+    };
     let mut changed = Vec::new();
     for (k, row) in rows.iter_mut().enumerate() {
         let Some(i) = row.interference.as_mut() else {
