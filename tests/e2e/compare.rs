@@ -179,6 +179,7 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
             "ratio",
             "ratio_ci_low",
             "ratio_ci_high",
+            "core_ratio",
             "verdict"
         ]
     );
@@ -189,12 +190,15 @@ fn slowdowns_and_broken_jobs_are_flagged_and_exit_3() {
     let status = of("status");
     assert_eq!(status.len(), 1, "{recs:?}");
     assert_eq!(
-        (&status[0][3], &status[0][4], &status[0][9]),
+        (&status[0][3], &status[0][4], &status[0][10]),
         ("ok", "crashed: SIGSEGV", "broke")
     );
     let accuracy = of("accuracy");
     assert_eq!(accuracy.len(), 1, "{recs:?}");
-    assert_eq!((&accuracy[0][5], &accuracy[0][9]), ("pct", "less accurate"));
+    assert_eq!(
+        (&accuracy[0][5], &accuracy[0][10]),
+        ("pct", "less accurate")
+    );
 
     // The other way round it is a speedup and a fix: nothing got worse.
     let (code, stdout) = compare(&worse, &run, &[]);

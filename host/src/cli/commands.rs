@@ -40,6 +40,7 @@ pub(crate) fn compare_runs(args: &CompareArgs) -> Result<crate::suite::Outcome> 
         accuracy_pct: args.accuracy_threshold,
         resamples: crate::analyze::BOOTSTRAP_RESAMPLES,
         judge_noisy: args.judge_noisy,
+        raw_speed: args.raw_speed,
     };
     let c = crate::report::compare::compare(&old_rows, &new_rows, th);
     if args.json {

@@ -128,6 +128,10 @@ pub struct CompareArgs {
     /// called slower or faster).
     #[arg(long)]
     pub judge_noisy: bool,
+    /// Judge each timing's ratio as measured. By default it is divided by the two rows' gauge
+    /// ratio of the worker's core first (at equal core speed; see the README's Noise).
+    #[arg(long)]
+    pub raw_speed: bool,
     /// Print one JSON document instead of the text (see the README's "Machine-readable
     /// output").
     #[arg(long)]

@@ -23,6 +23,8 @@ pub struct Thresholds {
     pub resamples: usize,
     /// Whether rows measured under interference are judged anyway.
     pub judge_noisy: bool,
+    /// Whether a timing is judged as measured (`--raw-speed`), not at equal core speed.
+    pub raw_speed: bool,
 }
 
 /// One compared timing of one job.
@@ -36,8 +38,11 @@ pub struct TimingChange {
     pub old_ns: f64,
     /// New median, ns.
     pub new_ns: f64,
-    /// The change with its interval.
+    /// The change with its interval, as measured.
     pub change: Change,
+    /// The new row's core gauge over the old one's, where both have one: the verdict judges
+    /// `change` divided by it (at equal core speed) unless `--raw-speed`.
+    pub core: Option<f64>,
     /// What it means.
     pub verdict: Verdict,
 }
@@ -137,20 +142,30 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         let noisy =
             !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n));
         let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
+        let core = core_ratio(o, n);
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
+                let judged = match core.filter(|_| !th.raw_speed) {
+                    Some(g) => Change {
+                        ratio: change.ratio / g,
+                        low: change.low / g,
+                        high: change.high / g,
+                    },
+                    None => change,
+                };
                 c.timings.push(TimingChange {
                     job: job.clone(),
                     metric,
                     old_ns,
                     new_ns,
                     change,
+                    core,
                     verdict: if wrong {
                         Verdict::WrongImage
                     } else if noisy {
                         Verdict::Noisy
                     } else {
-                        verdict(&change, th.time)
+                        verdict(&judged, th.time)
                     },
                 });
             }
@@ -265,6 +280,7 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
             "old ms",
             "new ms",
             "new/old (95% CI)",
+            "core new/old",
             "verdict",
         ]);
         for x in shown {
@@ -277,6 +293,7 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
                     "{:.3} ({:.3}..{:.3})",
                     x.change.ratio, x.change.low, x.change.high
                 ),
+                x.core.map_or_else(|| "-".into(), |g| format!("{g:.3}")),
                 x.verdict.name().to_string(),
             ]);
         }
@@ -318,9 +335,14 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         }
     }
     out += &format!(
-        "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1): {} slower, {} faster, {} unchanged{unjudged}; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
+        "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1{}): {} slower, {} faster, {} unchanged{unjudged}; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
         c.timings.len(),
         th.time * 100.0,
+        if th.raw_speed {
+            ", as measured"
+        } else {
+            ", at equal core speed: over the cores' gauge ratio"
+        },
         count(Verdict::Slower),
         count(Verdict::Faster),
         count(Verdict::Unchanged),
@@ -364,6 +386,16 @@ pub fn machine_differs(o: &Row, n: &Row) -> bool {
         || differs(a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0)
 }
 
+/// The new row's gauge of the worker's core over the old row's, where both have one. Within
+/// [`CORE_DIFFERS`] (farther apart the pair is not judged), a timing scales with it: two
+/// back-to-back runs at this VM's fast speed, whose gauges differed by a few percent, agreed
+/// within 5% on 75% of their clean timings as measured and on 90% divided by it.
+pub fn core_ratio(o: &Row, n: &Row) -> Option<f64> {
+    let a = o.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)?;
+    let b = n.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)?;
+    Some(b / a)
+}
+
 /// How an accuracy change is called: `less accurate` past the threshold, `more accurate`
 /// past it the other way, else `unchanged`.
 fn accuracy_verdict(old_pct: f64, new_pct: f64, th: Thresholds) -> &'static str {
@@ -378,7 +410,7 @@ fn accuracy_verdict(old_pct: f64, new_pct: f64, th: Thresholds) -> &'static str 
 
 /// The CSV's columns: one line per compared timing, status change, accuracy pair and job
 /// found in one run only (`kind`: timing, status, accuracy, coverage).
-pub const CSV_HEADER: [&str; 10] = [
+pub const CSV_HEADER: [&str; 11] = [
     "job",
     "kind",
     "metric",
@@ -388,6 +420,7 @@ pub const CSV_HEADER: [&str; 10] = [
     "ratio",
     "ratio_ci_low",
     "ratio_ci_high",
+    "core_ratio",
     "verdict",
 ];
 
@@ -406,6 +439,7 @@ pub fn write_csv(path: &Path, c: &Comparison, th: Thresholds) -> std::io::Result
             format!("{:.4}", t.change.ratio),
             format!("{:.4}", t.change.low),
             format!("{:.4}", t.change.high),
+            t.core.map(|g| format!("{g:.4}")).unwrap_or_default(),
             t.verdict.name().to_string(),
         ])?;
     }
@@ -417,6 +451,7 @@ pub fn write_csv(path: &Path, c: &Comparison, th: Thresholds) -> std::io::Result
             "status".into(),
             was.clone(),
             is.clone(),
+            e(),
             e(),
             e(),
             e(),
@@ -435,6 +470,7 @@ pub fn write_csv(path: &Path, c: &Comparison, th: Thresholds) -> std::io::Result
             e(),
             e(),
             e(),
+            e(),
             "fixed".into(),
         ])?;
     }
@@ -449,6 +485,7 @@ pub fn write_csv(path: &Path, c: &Comparison, th: Thresholds) -> std::io::Result
             e(),
             e(),
             e(),
+            e(),
             accuracy_verdict(*a, *b, th).into(),
         ])?;
     }
@@ -457,6 +494,7 @@ pub fn write_csv(path: &Path, c: &Comparison, th: Thresholds) -> std::io::Result
             w.write_record([
                 job.clone(),
                 "coverage".into(),
+                e(),
                 e(),
                 e(),
                 e(),
@@ -487,7 +525,11 @@ pub fn to_json(
         "schema_version": crate::report::SCHEMA_VERSION,
         "old": old,
         "new": new,
-        "thresholds": { "time_share": th.time, "accuracy_pct": th.accuracy_pct },
+        "thresholds": {
+            "time_share": th.time,
+            "accuracy_pct": th.accuracy_pct,
+            "raw_speed": th.raw_speed,
+        },
         "caveats": caveats,
         "regressed": c.regressed(),
         "counts": {
@@ -511,6 +553,7 @@ pub fn to_json(
             "ratio": t.change.ratio,
             "ratio_ci_low": t.change.low,
             "ratio_ci_high": t.change.high,
+            "core_ratio": t.core,
             "verdict": t.verdict.name(),
         })).collect::<Vec<_>>(),
         "statuses": c.broke.iter().map(|(j, a, b)| json!({"job": j, "old": a, "new": b, "verdict": "broke"}))
@@ -561,6 +604,7 @@ mod tests {
             accuracy_pct: 0.05,
             resamples: 200,
             judge_noisy: false,
+            raw_speed: false,
         };
         let c = compare(&a, &b, th);
         assert_eq!(c.timings.len(), 1);
@@ -605,5 +649,39 @@ mod tests {
         // Rows without a gauge fall back on the host's probes.
         assert!(machine_differs(&on(None, 3e5), &on(None, 5e5)));
         assert!(!machine_differs(&on(None, 3e5), &on(None, 3.1e5)));
+    }
+
+    #[test]
+    fn a_timing_is_judged_at_equal_core_speed_unless_raw_speed() {
+        use crate::measure::records::Interference;
+        let on = |wet: f64, core_ns: f64| {
+            let mut r = row(wet);
+            r.interference = Some(Interference {
+                core_ns: Some(core_ns),
+                ..Interference::for_test()
+            });
+            r
+        };
+        let judge = |raw_speed: bool, old: &Row, new: &Row| {
+            let th = Thresholds {
+                time: 0.05,
+                accuracy_pct: 0.05,
+                resamples: 200,
+                judge_noisy: false,
+                raw_speed,
+            };
+            let c = compare(std::slice::from_ref(old), std::slice::from_ref(new), th);
+            (c.timings[0].verdict, c.timings[0].core)
+        };
+        // 8% slower on a core whose gauge read 7% slower: the plugin did not change.
+        let (old, new) = (on(100.0, 8_000.0), on(108.0, 8_560.0));
+        let (v, core) = judge(false, &old, &new);
+        assert_eq!(v, Verdict::Unchanged);
+        assert!((core.unwrap() - 1.07).abs() < 1e-9);
+        assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
+        // 20% slower on the same core is slower either way.
+        let new = on(120.0, 8_000.0);
+        assert_eq!(judge(false, &old, &new).0, Verdict::Slower);
+        assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
     }
 }
