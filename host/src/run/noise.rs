@@ -325,39 +325,41 @@ fn core_or_drift(i: &Interference, wet_ns: &[u64]) -> Option<String> {
 }
 
 /// Judges every gauged row's core again against the whole run's fastest speed
-/// ([`crate::run::gauge::fast_of`] its jobs' gauges, from 8 of them), where each was judged against the jobs
-/// before it: a run that started in a slow stretch judged its first jobs against that. A
-/// row's reason changes only where it came from the core or drift (a busy machine's stands).
-/// Returns the indices of the rows whose verdict changed, and the fast speed, ns.
+/// ([`crate::run::gauge::fast_of`] its jobs' gauges, from 8 of them), where each was judged
+/// against the jobs before it: a run that started in a slow stretch judged its first jobs
+/// against that. Every row's `core_ratio` is set over that speed; its reason changes only
+/// where it came from the core or drift (a busy machine's stands). Returns the indices of the
+/// rows that changed (their ratio or their verdict), and the fast speed, ns.
 pub fn rejudge_cores(rows: &mut [Row]) -> (Vec<usize>, Option<f64>) {
     let mut gauges: Vec<f64> = rows
         .iter()
         .filter(|r| !r.is_reused())
         .filter_map(|r| r.interference.as_ref()?.core_ns)
         .collect();
-    if gauges.len() < 8 {
-        return (Vec::new(), None);
-    }
     gauges.sort_by(f64::total_cmp);
-    let Some(base) = crate::run::gauge::fast_of(&gauges) else {
-        return (Vec::new(), None);
+    let base = match crate::run::gauge::fast_of(&gauges) {
+        Some(b) if gauges.len() >= 8 && b > 0.0 => b,
+        _ => return (Vec::new(), None),
     };
     let mut changed = Vec::new();
     for (k, row) in rows.iter_mut().enumerate() {
         let Some(i) = row.interference.as_mut() else {
             continue;
         };
-        let Some(core) = i.core_ns.filter(|_| base > 0.0) else {
+        let Some(core) = i.core_ns else {
             continue;
         };
         let was = core_or_drift(i, &row.frames_ns);
-        i.core_ratio = Some(core / base);
-        if row.noisy == was {
-            let now = core_or_drift(i, &row.frames_ns);
-            if now != row.noisy {
-                row.noisy = now;
-                changed.push(k);
-            }
+        let ratio = Some(core / base);
+        let moved = i.core_ratio != ratio;
+        i.core_ratio = ratio;
+        let now = core_or_drift(i, &row.frames_ns);
+        let rejudged = row.noisy == was && now != row.noisy;
+        if rejudged {
+            row.noisy = now;
+        }
+        if moved || rejudged {
+            changed.push(k);
         }
     }
     (changed, Some(base))
@@ -456,7 +458,11 @@ mod tests {
         rows[3].noisy = Some("other processes used 80% of a core during the job".into());
         let (changed, base) = rejudge_cores(&mut rows);
         assert_eq!(base, Some(8_000.0));
-        assert_eq!(changed, vec![0, 1, 2, 4, 5, 6, 7, 8, 9]);
+        // The first ten rows' ratios moved to 1.5 (the rest's stay 1.0); the nine of them not
+        // noisy already are now noisy for their core.
+        assert_eq!(changed, (0..10).collect::<Vec<_>>());
+        let noisy: Vec<usize> = (0..30).filter(|&k| rows[k].noisy.is_some()).collect();
+        assert_eq!(noisy, (0..10).collect::<Vec<_>>());
         assert!(rows[0].noisy.as_deref().unwrap().contains("took 1.50x"));
         assert!(rows[3]
             .noisy
