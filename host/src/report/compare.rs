@@ -142,7 +142,9 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         let noisy =
             !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n));
         let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
-        let core = core_ratio(o, n);
+        // Rows merged from sittings span their sittings' speeds (their gauge is the first
+        // sitting's): judged as measured.
+        let core = core_ratio(o, n).filter(|_| o.sittings.is_none() && n.sittings.is_none());
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
                 let judged = match core.filter(|_| !th.raw_speed) {
@@ -683,5 +685,10 @@ mod tests {
         let new = on(120.0, 8_000.0);
         assert_eq!(judge(false, &old, &new).0, Verdict::Slower);
         assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
+        // Rows joined from sittings span their sittings' speeds: judged as measured.
+        let (mut old, mut new) = (on(100.0, 8_000.0), on(108.0, 8_560.0));
+        join_sittings(std::slice::from_mut(&mut old), vec![on(100.0, 8_000.0)]);
+        join_sittings(std::slice::from_mut(&mut new), vec![on(108.0, 8_560.0)]);
+        assert_eq!(judge(false, &old, &new), (Verdict::Slower, None));
     }
 }
