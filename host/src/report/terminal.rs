@@ -262,6 +262,25 @@ pub fn status_cell(r: &Row) -> String {
 /// One line per row whose numbers are qualified: measured under interference, or timing a
 /// wrong picture.
 pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
+    qualified(rows, usize::MAX)
+}
+
+/// [`qualified_lines`] for the terminal: a plugin's noisy rows of one kind of reason (the
+/// reason, numbers aside) past 3 are one line, with their count and the first one's reason
+/// (a slow stretch flags hundreds; the report lists each).
+fn terminal_qualified(rows: &[Row]) -> Vec<String> {
+    qualified(rows, 3)
+}
+
+/// The noisy and wrong-image lines of the rows, a plugin's noisy rows of one kind past `each`
+/// in one line.
+fn qualified(rows: &[Row], each: usize) -> Vec<String> {
+    let kind = |why: &str| -> String {
+        why.chars()
+            .map(|c| if c.is_ascii_digit() { '#' } else { c })
+            .collect()
+    };
+    let mut groups: Vec<((String, String), Vec<String>)> = Vec::new();
     let mut out = Vec::new();
     // A sweep point that is the render suite's row is said once, under the render row.
     for r in rows.iter().filter(|r| !r.is_reused()) {
@@ -270,7 +289,12 @@ pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
             None => format!("{} / {}", r.label.plugin, r.label.scene),
         };
         if let Some(why) = &r.noisy {
-            out.push(format!("noisy: {what}: {why}"));
+            let key = (r.label.plugin.clone(), kind(why));
+            let line = format!("noisy: {what}: {why}");
+            match groups.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, lines)) => lines.push(line),
+                None => groups.push((key, vec![line])),
+            }
         }
         if let Some(why) = r.wrong_image() {
             out.push(format!(
@@ -278,7 +302,20 @@ pub fn qualified_lines(rows: &[Row]) -> Vec<String> {
             ));
         }
     }
-    out
+    let mut noisy = Vec::new();
+    for ((plugin, _), lines) in groups {
+        if lines.len() <= each {
+            noisy.extend(lines);
+        } else {
+            let first = lines[0].trim_start_matches("noisy: ");
+            noisy.push(format!(
+                "noisy: {plugin}: {} jobs for one reason, the first {first} (report.html lists each)",
+                lines.len()
+            ));
+        }
+    }
+    noisy.extend(out);
+    noisy
 }
 
 /// The tessellation table: one line per (tessellator, scene) of the `tessellate` suite.
@@ -570,7 +607,7 @@ impl Reporter for TerminalReporter {
                 for line in wall_line(rows).into_iter().chain(machine_line(rows)) {
                     crate::outln!("{line}");
                 }
-                for line in qualified_lines(rows) {
+                for line in terminal_qualified(rows) {
                     crate::outln!("{line}");
                 }
                 for line in identical_settings(&sweep_points(rows)) {
@@ -586,5 +623,38 @@ impl Reporter for TerminalReporter {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::measure::{JobLabel, Status, Suite};
+
+    #[test]
+    fn a_plugins_many_rows_noisy_for_one_reason_are_one_terminal_line() {
+        let row = |k: u64, plugin: &str, why: String| {
+            let label = JobLabel::for_test(k, plugin, &format!("s{k}.svg"), Suite::Render);
+            let mut r = Row::failed(label, &Status::Ok, None);
+            r.noisy = Some(why);
+            r
+        };
+        let slow = |r: f64| format!("the worker's core was slow: it took {r:.2}x");
+        let mut rows: Vec<Row> = (0..5)
+            .map(|k| row(k, "lyon", slow(1.3 + k as f64)))
+            .collect();
+        rows.push(row(5, "resvg", slow(1.5)));
+        rows.push(row(6, "lyon", "other processes used 80% of a core".into()));
+        let lines = terminal_qualified(&rows);
+        assert_eq!(lines.len(), 3, "{lines:#?}");
+        assert_eq!(
+            lines[0],
+            "noisy: lyon: 5 jobs for one reason, the first lyon / s0.svg: the worker's core was \
+             slow: it took 1.30x (report.html lists each)"
+        );
+        assert!(lines[1].starts_with("noisy: resvg / s5.svg: "));
+        assert!(lines[2].starts_with("noisy: lyon / s6.svg: other processes"));
+        // The report lists every row.
+        assert_eq!(qualified_lines(&rows).len(), 7);
     }
 }
