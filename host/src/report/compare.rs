@@ -380,9 +380,9 @@ pub fn machine_differs(o: &Row, n: &Row) -> bool {
         (Some(x), Some(y)) if x > 0.0 && y > 0.0 => (y / x).ln().abs() > (1.0 + share).ln(),
         _ => false,
     };
-    if a.core_ns.is_some() && b.core_ns.is_some() {
+    if let Some(g) = core_ratio(o, n) {
         // The host's probes ran on another virtual CPU than the worker: its core says.
-        return differs(a.core_ns, b.core_ns, CORE_DIFFERS);
+        return g.ln().abs() > (1.0 + CORE_DIFFERS).ln();
     }
     differs(a.compute_ns, b.compute_ns, MACHINE_DIFFERS.1)
         || differs(a.memory_ns, b.memory_ns, MACHINE_DIFFERS.0)

@@ -58,9 +58,10 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
     }
     probes.sort_by(f64::total_cmp);
     // The gauges' fast speed is the one their rows were judged against.
-    let fastest = match gauged {
-        true => crate::run::gauge::fast_of(&probes)?,
-        false => probes[0],
+    let fastest = if gauged {
+        crate::run::gauge::fast_of(&probes)?
+    } else {
+        probes[0]
     };
     let median = probes[probes.len() / 2];
     let slow = rows

@@ -281,7 +281,7 @@ fn qualified(rows: &[Row], each: usize) -> Vec<String> {
             .collect()
     };
     let mut groups: Vec<((String, String), Vec<String>)> = Vec::new();
-    let mut out = Vec::new();
+    let mut wrong = Vec::new();
     // A sweep point that is the render suite's row is said once, under the render row.
     for r in rows.iter().filter(|r| !r.is_reused()) {
         let what = match &r.label.setting {
@@ -290,14 +290,14 @@ fn qualified(rows: &[Row], each: usize) -> Vec<String> {
         };
         if let Some(why) = &r.noisy {
             let key = (r.label.plugin.clone(), kind(why));
-            let line = format!("noisy: {what}: {why}");
+            let line = format!("{what}: {why}");
             match groups.iter_mut().find(|(k, _)| *k == key) {
                 Some((_, lines)) => lines.push(line),
                 None => groups.push((key, vec![line])),
             }
         }
         if let Some(why) = r.wrong_image() {
-            out.push(format!(
+            wrong.push(format!(
                 "wrong image: {what}: {why} (its timings time a wrong picture; `compare` does not judge them)"
             ));
         }
@@ -305,16 +305,16 @@ fn qualified(rows: &[Row], each: usize) -> Vec<String> {
     let mut noisy = Vec::new();
     for ((plugin, _), lines) in groups {
         if lines.len() <= each {
-            noisy.extend(lines);
+            noisy.extend(lines.iter().map(|l| format!("noisy: {l}")));
         } else {
-            let first = lines[0].trim_start_matches("noisy: ");
             noisy.push(format!(
-                "noisy: {plugin}: {} jobs for one reason, the first {first} (report.html lists each)",
-                lines.len()
+                "noisy: {plugin}: {} jobs for one reason, the first {} (report.html lists each)",
+                lines.len(),
+                lines[0]
             ));
         }
     }
-    noisy.extend(out);
+    noisy.extend(wrong);
     noisy
 }
 
