@@ -28,7 +28,8 @@ pub struct FileReporter {
     written: std::collections::HashSet<crate::run::protocol::JobId>,
     rewritten: bool,
     /// Rows judged again at the run's end ([`Event::Rejudged`]): each replaces its job's last
-    /// line of `measurements.jsonl` when the run finishes.
+    /// line of `measurements.jsonl` when the run finishes, unless the job was measured again
+    /// after it (its new line is then the final row).
     rejudged: BTreeMap<u64, Row>,
 }
 
@@ -310,6 +311,9 @@ impl Reporter for FileReporter {
                 self.rejudged.insert(row.label.job.0, (*row).clone());
             }
             Event::JobFinished { row } => {
+                // A job measured again (a sitting, --remeasure-noisy) after it was judged
+                // again: its new row supersedes the judged one.
+                self.rejudged.remove(&row.label.job.0);
                 let r = self.write_row(row);
                 self.note(r);
             }
@@ -379,5 +383,31 @@ mod tests {
         });
         let text = std::fs::read_to_string(dir.path().join("measurements.jsonl")).unwrap();
         assert_eq!(text.lines().count(), 4);
+    }
+
+    #[test]
+    fn a_job_measured_again_after_it_was_rejudged_keeps_its_new_row() {
+        // The runner judges every row again before `--sittings` and `--remeasure-noisy` run:
+        // the second measurement must not be overwritten by the first one's judgment.
+        let dir = tempfile::tempdir().unwrap();
+        let mut files = FileReporter::create(dir.path()).unwrap();
+        let label = JobLabel::for_test(0, "p", "s0.svg", Suite::Render);
+        let first = Row::failed(label, &Status::Ok, None);
+        files.event(&Event::JobFinished { row: &first });
+        let mut judged = first.clone();
+        judged.noisy = Some("the worker's core was slow".into());
+        files.event(&Event::Rejudged { row: &judged });
+        let mut again = first.clone();
+        again.remeasured = Some("second measurement; the first was noisy".into());
+        files.event(&Event::JobFinished { row: &again });
+        files.event(&Event::RunFinished {
+            rows: std::slice::from_ref(&again),
+            interrupted: false,
+        });
+        assert_eq!(files.error, None);
+        let back = crate::report::read_rows(&dir.path().join("measurements.jsonl")).unwrap();
+        assert_eq!(back.len(), 1);
+        assert!(back[0].noisy.is_none(), "{:?}", back[0].noisy);
+        assert!(back[0].remeasured.is_some());
     }
 }
