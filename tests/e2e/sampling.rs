@@ -47,8 +47,10 @@ fn series_sample_until_their_interval_converges_or_say_they_were_capped() {
             wet == "converged" || wet.starts_with("capped ("),
             "adaptive rows end converged or capped: {r}"
         );
+        // Each sitting takes 5 to 200 (these short jobs are measured in two).
+        let sittings = r["sittings"]["wet_ns"].as_array().map_or(1, |s| s.len()) as u64;
         let n = r["wet_ns"]["n"].as_u64().unwrap();
-        assert!((5..=200).contains(&n), "{r}");
+        assert!((5..=200 * sittings).contains(&n), "{r}");
         let e = &r["wet_ns"];
         let width = (e["median_ci_high"].as_f64().unwrap() - e["median_ci_low"].as_f64().unwrap())
             / e["median"].as_f64().unwrap();
@@ -147,6 +149,10 @@ fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
             "--size",
             "128",
             "--remeasure-noisy",
+            // Each job measured once before the re-measurement (not in the short jobs' two
+            // sittings), so that its first line is the measurement judged.
+            "--short-sittings",
+            "1",
             "--out",
             dir.to_str().unwrap(),
         ];
@@ -280,12 +286,9 @@ fn sittings_measure_every_job_again_and_compare_joins_runs_as_sittings() {
             .iter()
             .map(|v| v.as_f64().unwrap())
             .collect();
-        // Two sittings, or one beside a noisy one left out.
-        assert_eq!(
-            m.len() as u64 + s["left_out"].as_u64().unwrap_or(0),
-            2,
-            "{r}"
-        );
+        // Two clean sittings: a noisy one is left out and made up once, and a row left with
+        // one clean sitting is noisy (skipped above).
+        assert_eq!(m.len(), 2, "{r}");
         let (lo, hi) = (
             est["median_ci_low"].as_f64().unwrap(),
             est["median_ci_high"].as_f64().unwrap(),
@@ -430,4 +433,58 @@ fn the_host_cost_is_measured_beside_the_results() {
     assert!(ratio > 0.1 && ratio < 10.0, "{cost}");
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.contains("host cost in this run"));
+}
+
+#[test]
+fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_once() {
+    let out = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec![
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            "assets/shapes.svg",
+            "--size",
+            "96",
+            "--out",
+            out.path().to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = host(&args, None);
+        let newest = crate::support::run_dirs(out.path())
+            .into_iter()
+            .max()
+            .unwrap();
+        let mut last = std::collections::BTreeMap::new();
+        for r in rows(&newest) {
+            last.insert(r["job"].as_u64().unwrap(), r);
+        }
+        (o, last.into_values().collect::<Vec<_>>())
+    };
+    let (o, rows) = run(&[]);
+    let text = o.ok();
+    assert!(
+        o.stderr()
+            .contains("the short jobs' sitting 2 of 2, in fresh workers"),
+        "{}",
+        o.stderr()
+    );
+    assert_eq!(rows.len(), 1);
+    let r = &rows[0];
+    assert!(
+        r["wet_ns"]["median"].as_f64().unwrap() < 10e6,
+        "a short job: {r}"
+    );
+    if r["noisy"].is_null() {
+        let s = r["sittings"]["wet_ns"].as_array().unwrap();
+        assert_eq!(s.len(), 2, "{r}");
+        assert!(text.contains("in 2 sittings"), "the table says so: {text}");
+    }
+    // `--frames N` means exactly N: one sitting.
+    let (_, rows) = run(&["--frames", "7"]);
+    assert!(rows[0]["sittings"].is_null(), "{}", rows[0]);
+    assert_eq!(rows[0]["wet_ns"]["n"], 7);
 }

@@ -91,6 +91,11 @@ pub struct Sittings {
     /// Noisy sittings left out beside a clean one (their medians are not above).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub left_out: u32,
+    /// Each sitting's gauge of the worker's core (ns a burst; see `interference.core_ns`),
+    /// where every sitting has one: the row's gauge is their mean, so that `host compare`
+    /// judges the row at its sittings' mean core speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub core_ns: Vec<f64>,
 }
 
 /// The `device` property of a row that reuses another job's measurement (the sweep's default

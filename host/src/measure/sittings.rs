@@ -72,6 +72,11 @@ pub fn merge(row: &mut Row, again: Row) {
         return;
     }
     let mut s = row.sittings.take().unwrap_or_else(|| first_sitting(row));
+    let before = s
+        .wet_ns
+        .len()
+        .max(s.dry_ns.len())
+        .max(s.tessellate_ns.len());
     let fields: [(EstimateOf, MediansOf); 3] = [
         (|r| &mut r.wet, |s| &mut s.wet_ns),
         (|r| &mut r.dry, |s| &mut s.dry_ns),
@@ -91,9 +96,25 @@ pub fn merge(row: &mut Row, again: Row) {
             *est(row) = Some(span(&a, &b, &[a.median, b.median]));
         }
     }
+    // The row's gauge: the sittings' mean, where each has one.
+    match (gauge(row), gauge(&again)) {
+        (Some(_), Some(b)) if s.core_ns.len() == before => {
+            s.core_ns.push(b);
+            let mean = s.core_ns.iter().sum::<f64>() / s.core_ns.len() as f64;
+            if let Some(i) = row.interference.as_mut() {
+                i.core_ns = Some(mean);
+            }
+        }
+        _ => s.core_ns.clear(),
+    }
     row.frames_ns.extend(again.frames_ns);
     row.wall_ns = sum(row.wall_ns, again.wall_ns);
     row.sittings = Some(s);
+}
+
+/// A row's gauge of its worker's core (ns a burst).
+fn gauge(row: &Row) -> Option<f64> {
+    row.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)
 }
 
 /// A row's estimate of one series.
@@ -116,6 +137,7 @@ fn first_sitting(row: &Row) -> Sittings {
         dry_ns: m(&row.dry),
         tessellate_ns: m(&row.tessellate),
         left_out: 0,
+        core_ns: gauge(row).into_iter().collect(),
     }
 }
 
@@ -191,5 +213,36 @@ mod tests {
         merge(&mut r, row(310.0, true));
         assert!(r.noisy.is_some());
         assert_eq!(r.wet.as_ref().unwrap().median, 305.0);
+    }
+
+    #[test]
+    fn the_rows_gauge_is_its_sittings_mean() {
+        let gauged = |wet: f64, core_ns: f64| {
+            let mut r = row(wet, false);
+            r.interference = Some(crate::measure::records::Interference {
+                core_ns: Some(core_ns),
+                ..crate::measure::records::Interference::for_test()
+            });
+            r
+        };
+        let mut r = gauged(100.0, 8_000.0);
+        merge(&mut r, gauged(110.0, 9_000.0));
+        merge(&mut r, gauged(105.0, 7_000.0));
+        assert_eq!(
+            r.sittings.as_ref().unwrap().core_ns,
+            [8_000.0, 9_000.0, 7_000.0]
+        );
+        assert_eq!(r.interference.as_ref().unwrap().core_ns, Some(8_000.0));
+        // A noisy sitting left out leaves the gauge alone.
+        merge(&mut r, {
+            let mut n = gauged(300.0, 20_000.0);
+            n.noisy = Some("busy".into());
+            n
+        });
+        assert_eq!(r.interference.as_ref().unwrap().core_ns, Some(8_000.0));
+        // A sitting without a gauge: the row's mean would not be its sittings', so none.
+        let mut r = gauged(100.0, 8_000.0);
+        merge(&mut r, row(110.0, false));
+        assert!(r.sittings.as_ref().unwrap().core_ns.is_empty());
     }
 }

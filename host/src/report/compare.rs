@@ -142,9 +142,8 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         let noisy =
             !th.judge_noisy && (o.noisy.is_some() || n.noisy.is_some() || machine_differs(o, n));
         let wrong = o.wrong_image().is_some() || n.wrong_image().is_some();
-        // Rows merged from sittings span their sittings' speeds (their gauge is the first
-        // sitting's): judged as measured.
-        let core = core_ratio(o, n).filter(|_| o.sittings.is_none() && n.sittings.is_none());
+        // Rows merged from sittings carry their sittings' mean gauge.
+        let core = core_ratio(o, n);
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
                 let judged = match core.filter(|_| !th.raw_speed) {
@@ -685,10 +684,28 @@ mod tests {
         let new = on(120.0, 8_000.0);
         assert_eq!(judge(false, &old, &new).0, Verdict::Slower);
         assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
-        // Rows joined from sittings span their sittings' speeds: judged as measured.
+        // Rows joined from sittings are judged at their sittings' mean gauge.
         let (mut old, mut new) = (on(100.0, 8_000.0), on(108.0, 8_560.0));
         join_sittings(std::slice::from_mut(&mut old), vec![on(100.0, 8_000.0)]);
         join_sittings(std::slice::from_mut(&mut new), vec![on(108.0, 8_560.0)]);
-        assert_eq!(judge(false, &old, &new), (Verdict::Slower, None));
+        let (v, core) = judge(false, &old, &new);
+        assert_eq!(v, Verdict::Unchanged);
+        assert!((core.unwrap() - 1.07).abs() < 1e-9);
+        assert_eq!(
+            new.sittings.as_ref().unwrap().core_ns,
+            vec![8_560.0, 8_560.0]
+        );
+        // 15% slower at a mean gauge 3.5% slower (8,560 and 8,000 ns) is still slower.
+        let mut new = on(115.0, 8_560.0);
+        join_sittings(std::slice::from_mut(&mut new), vec![on(115.0, 8_000.0)]);
+        let (v, core) = judge(false, &old, &new);
+        assert_eq!(v, Verdict::Slower);
+        assert!((core.unwrap() - 1.035).abs() < 1e-9);
+        // A sitting without a gauge leaves the joined row without one: judged as measured.
+        let mut new = on(108.0, 8_560.0);
+        let mut bare = on(108.0, 8_560.0);
+        bare.interference = None;
+        join_sittings(std::slice::from_mut(&mut new), vec![bare]);
+        assert!(new.sittings.as_ref().unwrap().core_ns.is_empty());
     }
 }

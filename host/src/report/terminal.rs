@@ -198,11 +198,14 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
     ]);
     let f = |v: Option<f64>| v.map(ms).unwrap_or_else(|| "-".into());
     for r in rows {
-        let samples = match (&r.wet, &r.sampling) {
+        let mut samples = match (&r.wet, &r.sampling) {
             (Some(e), Some(s)) if s.wet.starts_with("capped") => format!("{} capped", e.n),
             (Some(e), _) => e.n.to_string(),
             _ => "-".into(),
         };
+        if let Some(s) = r.sittings.as_ref().filter(|s| s.wet_ns.len() > 1) {
+            samples += &format!(" in {} sittings", s.wet_ns.len());
+        }
         let wet = r.wet.as_ref().map(|e| {
             format!(
                 "{} ({}..{})",

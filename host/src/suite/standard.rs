@@ -103,6 +103,12 @@ pub struct RunArgs {
     /// for comparing runs (`host compare`). N times the run's time.
     #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
     pub sittings: u32,
+    /// Measure each short render or tessellation job (every timed series' median under 10 ms)
+    /// in at least N sittings: its samples are taken within a second or less, which a slow
+    /// stretch of the machine can cover whole. 1: once, as every other job. Default 2, or 1
+    /// with fixed counts (`--frames`, `--dry`, `--tess-samples` mean exactly that many).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
+    pub short_sittings: Option<u32>,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a
     /// job's round trip through a worker, resvg in-process vs worker on the tiger).
     #[arg(long, env = "VGPU_NO_HOST_COST", value_parser = clap::builder::BoolishValueParser::new())]
@@ -557,6 +563,13 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
         scaling_call_ms: args.scaling_call_ms.max(0.0),
         remeasure_noisy: args.remeasure_noisy,
         sittings: args.sittings,
+        short_sittings: args.short_sittings.unwrap_or(
+            if args.frames.is_some() || args.dry.is_some() || args.tess_samples.is_some() {
+                1
+            } else {
+                2
+            },
+        ),
         monitors: {
             let mut m = args.monitors.clone();
             if args.monitor_table && !m.iter().any(|s| s.name == "sys") {

@@ -59,6 +59,9 @@ pub struct RunOptions {
     pub remeasure_noisy: bool,
     /// Sittings of each timed job (1: measured once), merged into one row.
     pub sittings: u32,
+    /// Sittings of each short render or tessellation job (its samples under
+    /// 10 ms, `remeasure::SHORT_MS`), at least; 1: as every other job.
+    pub short_sittings: u32,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,
     /// Options the scenes were loaded with (the references load the same way).
@@ -132,6 +135,7 @@ impl RunOptions {
             scaling_call_ms: 0.0,
             remeasure_noisy: false,
             sittings: 1,
+            short_sittings: 1,
             accuracy: false,
             scene_options: crate::scene::SceneOptions::default(),
             monitors: vec![],
@@ -261,6 +265,16 @@ impl<'a> Runner<'a> {
         let mut policy = base.with(&self.plugins[plugin].path, &write);
         policy.read.push(self.scene_dir.path().to_path_buf());
         Ok(Some((policy, temp)))
+    }
+
+    /// Asks every worker to exit (and kills those that do not within 2 s): the next job of a
+    /// plugin starts a fresh one.
+    fn retire_workers(&mut self) {
+        for (_, mut w) in self.workers.drain() {
+            let _ = w.send(&Request::Exit);
+            let _ = w.group.wait_exit(Duration::from_secs(2));
+            w.kill();
+        }
     }
 
     /// A ready worker for `plugin`, started if needed.
@@ -596,20 +610,18 @@ impl<'a> Runner<'a> {
             rows.push(row);
         }
         rejudge(&mut rows, reporter);
-        if self.options.sittings > 1 && !interrupted {
-            interrupted = self.more_sittings(jobs, &mut rows, reporter);
+        let mut again = false;
+        if !interrupted {
+            (interrupted, again) = self.more_sittings(jobs, &mut rows, reporter);
         }
         if self.options.remeasure_noisy && !interrupted {
             interrupted = self.remeasure(jobs, &mut rows, reporter);
+            again = true;
         }
-        if self.options.sittings > 1 || self.options.remeasure_noisy {
+        if again {
             rejudge(&mut rows, reporter);
         }
-        for (_, mut w) in self.workers.drain() {
-            let _ = w.send(&Request::Exit);
-            let _ = w.group.wait_exit(Duration::from_secs(2));
-            w.kill();
-        }
+        self.retire_workers();
         rows.sort_by_key(|r| r.label.job);
         reporter.event(&Event::RunFinished {
             rows: &rows,
