@@ -163,6 +163,12 @@ pub struct ScalingFit {
     /// core's).
     #[serde(default)]
     pub core_ratio: Option<f64>,
+    /// Primitive counts left out of a fit against primitives because their call drew nothing
+    /// (no triangles) where the series' other points drew some: a primitive drawn as nothing
+    /// is not the same work (the thesis' quads at 99,856 flatten to one segment each at
+    /// tolerance 0.1: zero area, no triangles, two thirds of the time per primitive).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub drew_nothing: Vec<usize>,
 }
 
 /// Fits time against primitive count per (plugin, primitive) for the low series (n <= 1000),
@@ -189,8 +195,19 @@ pub fn scaling_fits(points: &[ScalingPoint], one_speed: f64) -> Vec<ScalingFit> 
             ("all", 0, usize::MAX),
         ];
         for (name, lo, hi) in series {
+            let range: Vec<&ScalingPoint> = of
+                .iter()
+                .copied()
+                .filter(|p| (lo..=hi).contains(&p.n))
+                .collect();
+            let drew = range.iter().any(|p| p.triangles > 0);
+            let drew_nothing: Vec<usize> = range
+                .iter()
+                .filter(|p| drew && p.triangles == 0)
+                .map(|p| p.n)
+                .collect();
             let used = usable(
-                of.iter().copied().filter(|p| (lo..=hi).contains(&p.n)),
+                range.iter().copied().filter(|p| !drew || p.triangles > 0),
                 one_speed,
             );
             let pts: Vec<(f64, f64)> = used.iter().map(|p| (p.n as f64, p.median_ms)).collect();
@@ -202,6 +219,7 @@ pub fn scaling_fits(points: &[ScalingPoint], one_speed: f64) -> Vec<ScalingFit> 
                     x: "primitives".into(),
                     fit,
                     core_ratio: core_of(&used),
+                    drew_nothing,
                 });
             }
         }
@@ -228,6 +246,7 @@ pub fn scaling_fits(points: &[ScalingPoint], one_speed: f64) -> Vec<ScalingFit> 
                     x: x.into(),
                     fit,
                     core_ratio: core_of(&used),
+                    drew_nothing: Vec::new(),
                 });
             }
         }
@@ -330,7 +349,7 @@ mod tests {
     }
 
     #[test]
-    fn a_point_without_triangles_stays_out_of_the_per_triangle_fit_only() {
+    fn a_point_without_triangles_stays_out_of_the_per_primitive_and_per_triangle_fits() {
         // 10 us per triangle, two triangles per primitive; the largest call made none.
         let mut points: Vec<ScalingPoint> = [10, 100, 1000, 10_000]
             .iter()
@@ -362,8 +381,31 @@ mod tests {
         let tri = by("all", "triangles");
         assert!((tri.slope * 1e3 - 10.0).abs() < 1e-6, "{tri:?}");
         assert!(tri.r2 > 0.999_999);
-        // The point is still a point of time against count and vertices.
-        assert_eq!(by("all", "primitives").n, 5);
+        // Against count it did other work than the rest (it drew nothing): left out, and
+        // named; against vertices it is still a point.
+        let all = fits
+            .iter()
+            .find(|f| f.series == "all" && f.x == "primitives")
+            .unwrap();
+        assert_eq!(
+            (all.fit.n, all.drew_nothing.as_slice()),
+            (4, [100_000].as_slice())
+        );
+        assert!((all.fit.slope * 1e3 - 20.0).abs() < 1e-6 && all.fit.r2 > 0.999_999);
+        // The high series keeps 1,000 and 10,000: too few points for a line.
+        assert!(!fits
+            .iter()
+            .any(|f| f.series == "high" && f.x == "primitives"));
         assert_eq!(by("all", "vertices").n, 5);
+        // A series where no point drew anything (a stroke-less empty scene) keeps them all.
+        for p in &mut points {
+            p.triangles = 0;
+        }
+        let fits = scaling_fits(&points, 1.25);
+        let all = fits
+            .iter()
+            .find(|f| f.series == "all" && f.x == "primitives")
+            .unwrap();
+        assert_eq!((all.fit.n, all.drew_nothing.len()), (5, 0));
     }
 }

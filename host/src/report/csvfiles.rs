@@ -426,6 +426,7 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
         "intercept_ci_ms",
         "r2",
         "core_ratio",
+        "drew_nothing",
     ])?;
     for f in fits {
         w.write_record([
@@ -440,6 +441,11 @@ pub fn write_tessellation_csvs(run_dir: &Path, rows: &[Row]) -> std::io::Result<
             format!("{:.6}", f.fit.intercept_ci),
             format!("{:.6}", f.fit.r2),
             f.core_ratio.map(|r| format!("{r:.3}")).unwrap_or_default(),
+            f.drew_nothing
+                .iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(" "),
         ])?;
     }
     w.flush()

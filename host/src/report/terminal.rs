@@ -405,9 +405,16 @@ pub fn fits_table(rows: &[Row]) -> comfy_table::Table {
             f.series.clone(),
             format!("{:.4} ± {:.4}", f.fit.slope * 1e3, f.fit.slope_ci * 1e3),
             format!("{:+.4} ± {:.4}", f.fit.intercept, f.fit.intercept_ci),
-            match f.core_ratio.filter(|&r| r > crate::run::gauge::SLOW_CORE) {
-                Some(r) => format!("{:.4} (core {r:.2}x)", f.fit.r2),
-                None => format!("{:.4}", f.fit.r2),
+            {
+                let mut r2 = format!("{:.4}", f.fit.r2);
+                if let Some(r) = f.core_ratio.filter(|&r| r > crate::run::gauge::SLOW_CORE) {
+                    r2 += &format!(" (core {r:.2}x)");
+                }
+                if !f.drew_nothing.is_empty() {
+                    let n: Vec<String> = f.drew_nothing.iter().map(|n| n.to_string()).collect();
+                    r2 += &format!(" (without {}: drew nothing)", n.join(", "));
+                }
+                r2
             },
             per("triangles"),
             per("vertices"),
