@@ -2,8 +2,11 @@
 //! pass of the run after the one before, merged into one row whose intervals span them (see
 //! [`crate::measure::sittings`]). `--short-sittings N` (2 by default): the render and
 //! tessellation jobs whose samples are short ([`SHORT_MS`]) in at least N: theirs are taken
-//! within a fraction of a second, and this VM has slow stretches of about that length that
-//! no gauge sees, so one sitting's interval says little about the next run's.
+//! within a second or less, the VM this was built on has slow stretches of about that length
+//! that no gauge sees, and a worker process keeps a speed of its own, so one sitting's
+//! interval says little about the next run's. Each sitting runs in fresh workers; a row whose
+//! noisy sittings were left out gets one make-up sitting, and is `noisy` when it is still left
+//! with one clean sitting of two or more planned ([`too_few_sittings`]).
 //!
 //! `--remeasure-noisy`: each job flagged `noisy` measured once more at the end of the run.
 //! A clean second measurement replaces the first (and the rows that reuse it, such as the
