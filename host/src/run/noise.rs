@@ -349,11 +349,18 @@ pub fn rejudge_cores(rows: &mut [Row]) -> (Vec<usize>, Option<f64>) {
         let Some(core) = i.core_ns else {
             continue;
         };
-        let was = core_or_drift(i, &row.frames_ns);
+        // A row merged from sittings holds their frames one after the other: each sitting's
+        // drift was judged as it was measured, and their difference is in the row's interval.
+        let frames: &[u64] = if row.sittings.is_some() {
+            &[]
+        } else {
+            &row.frames_ns
+        };
+        let was = core_or_drift(i, frames);
         let ratio = Some(core / base);
         let moved = i.core_ratio != ratio;
         i.core_ratio = ratio;
-        let now = core_or_drift(i, &row.frames_ns);
+        let now = core_or_drift(i, frames);
         let rejudged = row.noisy == was && now != row.noisy;
         if rejudged {
             row.noisy = now;
@@ -473,6 +480,15 @@ mod tests {
         assert!(rows[10..].iter().all(|r| r.noisy.is_none()));
         // Judged again, nothing changes.
         assert!(rejudge_cores(&mut rows).0.is_empty());
+        // A row merged from two sittings 30% apart (their frames one after the other) whose
+        // mean gauge turns out slow: judged for its core, its sittings' step not taken for
+        // drift (which would have read as the reason it already had, and kept it clean).
+        let merged = &mut rows[12];
+        merged.frames_ns = [vec![100_000; 10], vec![130_000; 10]].concat();
+        merged.sittings = Some(crate::measure::records::Sittings::default());
+        merged.interference.as_mut().unwrap().core_ns = Some(12_000.0);
+        rejudge_cores(&mut rows);
+        assert!(rows[12].noisy.as_deref().unwrap().contains("took 1.50x"));
     }
 
     #[test]
