@@ -232,35 +232,32 @@ fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
     );
 }
 
+/// `host run` of resvg's render suite on `shapes.svg` at 96 px, with `extra`, into `out`:
+/// the run and its folder (the newest in `out`).
+fn newest_run(out: &std::path::Path, extra: &[&str]) -> (crate::support::Run, std::path::PathBuf) {
+    let mut args = vec!["run", "--plugin", "resvg", "--suite", "render"];
+    args.extend(["--assets", "assets/shapes.svg", "--size", "96"]);
+    args.extend(["--out", out.to_str().unwrap()]);
+    args.extend(extra);
+    let run = host(&args, None);
+    let newest = crate::support::run_dirs(out).into_iter().max().unwrap();
+    (run, newest)
+}
+
 #[test]
 fn sittings_measure_every_job_again_and_compare_joins_runs_as_sittings() {
     let out = tempfile::tempdir().unwrap();
     let rows_of = |extra: &[&str]| {
-        let mut args = vec![
-            "run",
-            "--plugin",
-            "resvg",
+        let suites = [
             "--plugin",
             "lyon",
-            "--suite",
-            "render",
             "--suite",
             "sweep",
             "--suite",
             "tessellate",
-            "--assets",
-            "assets/shapes.svg",
-            "--size",
-            "96",
-            "--out",
-            out.path().to_str().unwrap(),
         ];
-        args.extend(extra);
-        host(&args, None).ok();
-        let newest = crate::support::run_dirs(out.path())
-            .into_iter()
-            .max()
-            .unwrap();
+        let (run, newest) = newest_run(out.path(), &[&suites[..], extra].concat());
+        run.ok();
         (newest.clone(), rows(&newest))
     };
     let (two, lines) = rows_of(&["--sittings", "2"]);
@@ -439,25 +436,7 @@ fn the_host_cost_is_measured_beside_the_results() {
 fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_once() {
     let out = tempfile::tempdir().unwrap();
     let run = |extra: &[&str]| {
-        let mut args = vec![
-            "run",
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            "assets/shapes.svg",
-            "--size",
-            "96",
-            "--out",
-            out.path().to_str().unwrap(),
-        ];
-        args.extend(extra);
-        let o = host(&args, None);
-        let newest = crate::support::run_dirs(out.path())
-            .into_iter()
-            .max()
-            .unwrap();
+        let (o, newest) = newest_run(out.path(), extra);
         let mut last = std::collections::BTreeMap::new();
         for r in rows(&newest) {
             last.insert(r["job"].as_u64().unwrap(), r);
