@@ -27,6 +27,7 @@ pub mod table;
 pub mod summary;
 
 pub mod compare;
+pub mod comparefiles;
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
