@@ -98,6 +98,16 @@ pub struct Sittings {
     pub core_ns: Vec<f64>,
 }
 
+impl Sittings {
+    /// How many sittings the medians hold (those left out not counted).
+    pub fn count(&self) -> usize {
+        self.wet_ns
+            .len()
+            .max(self.dry_ns.len())
+            .max(self.tessellate_ns.len())
+    }
+}
+
 /// The `device` property of a row that reuses another job's measurement (the sweep's default
 /// point is the render suite's row): `job N (render suite)`.
 const MEASURED_AS: &str = "measured_as";

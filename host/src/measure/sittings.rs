@@ -72,11 +72,7 @@ pub fn merge(row: &mut Row, again: Row) {
         return;
     }
     let mut s = row.sittings.take().unwrap_or_else(|| first_sitting(row));
-    let before = s
-        .wet_ns
-        .len()
-        .max(s.dry_ns.len())
-        .max(s.tessellate_ns.len());
+    let before = s.count();
     let fields: [(EstimateOf, MediansOf); 3] = [
         (|r| &mut r.wet, |s| &mut s.wet_ns),
         (|r| &mut r.dry, |s| &mut s.dry_ns),

@@ -203,8 +203,8 @@ pub fn summary_table(rows: &[Row]) -> comfy_table::Table {
             (Some(e), _) => e.n.to_string(),
             _ => "-".into(),
         };
-        if let Some(s) = r.sittings.as_ref().filter(|s| s.wet_ns.len() > 1) {
-            samples += &format!(" in {} sittings", s.wet_ns.len());
+        if let Some(n) = r.sittings.as_ref().map(|s| s.count()).filter(|&n| n > 1) {
+            samples += &format!(" in {n} sittings");
         }
         let wet = r.wet.as_ref().map(|e| {
             format!(

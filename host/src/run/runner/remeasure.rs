@@ -189,26 +189,20 @@ impl Runner<'_> {
 /// and fewer than two are left, so its interval spans one sitting, which is what the sittings
 /// were planned to get past. `None` when it has two or more, or is noisy already.
 pub fn too_few_sittings(row: &Row, planned: u32) -> Option<String> {
-    let s = row.sittings.as_ref()?;
-    let clean = clean_sittings(row);
-    (planned >= 2 && clean < 2 && s.left_out > 0 && row.noisy.is_none()).then(|| {
+    let left_out = row.sittings.as_ref()?.left_out;
+    (planned >= 2 && clean_sittings(row) < 2).then(|| {
         format!(
-            "{} of its {planned} sittings measured under interference (left out): its interval \
-             spans one sitting",
-            s.left_out
+            "{left_out} of its {planned} sittings measured under interference (left out): its \
+             interval spans one sitting"
         )
     })
 }
 
-/// How many clean sittings `row`'s estimates hold (`usize::MAX` for a row not measured in
-/// sittings, or noisy: nothing to make up).
+/// How many clean sittings `row`'s estimates hold, where some were left out (`usize::MAX`
+/// for a row with none left out, or noisy: nothing to make up).
 fn clean_sittings(row: &Row) -> usize {
     match &row.sittings {
-        Some(s) if row.noisy.is_none() && s.left_out > 0 => s
-            .wet_ns
-            .len()
-            .max(s.dry_ns.len())
-            .max(s.tessellate_ns.len()),
+        Some(s) if row.noisy.is_none() && s.left_out > 0 => s.count(),
         _ => usize::MAX,
     }
 }
