@@ -42,8 +42,9 @@ pub struct TimingChange {
     pub new_ns: f64,
     /// The change with its interval, as measured.
     pub change: Change,
-    /// The new row's core gauge over the old one's, where both have one: the verdict judges
-    /// `change` divided by it (at equal core speed) unless `--raw-speed`.
+    /// The new row's core gauge over the old one's, where both have one: unless `--raw-speed`,
+    /// a change counts only where `change` and `change` divided by it (at equal core speed)
+    /// both say so.
     pub core: Option<f64>,
     /// What it means.
     pub verdict: Verdict,
@@ -148,13 +149,19 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
         let core = core_ratio(o, n);
         let mut push = |metric: &'static str, change: Option<Change>, old_ns: f64, new_ns: f64| {
             if let Some(change) = change {
-                let judged = match core.filter(|_| !th.raw_speed) {
-                    Some(g) => Change {
-                        ratio: change.ratio / g,
-                        low: change.low / g,
-                        high: change.high / g,
-                    },
-                    None => change,
+                // The gauge says how fast the core ran, not how much of the plugin's work
+                // depends on that: a change counts only where it counts both as measured and
+                // at equal core speed (their gauges a few percent apart is noise of its own).
+                let at_core = |g: f64| Change {
+                    ratio: change.ratio / g,
+                    low: change.low / g,
+                    high: change.high / g,
+                };
+                let judged = |c: &Change| verdict(c, th.time);
+                let timed = match core.filter(|_| !th.raw_speed) {
+                    Some(g) if judged(&at_core(g)) == judged(&change) => judged(&change),
+                    Some(_) => Verdict::Unchanged,
+                    None => judged(&change),
                 };
                 c.timings.push(TimingChange {
                     job: job.clone(),
@@ -168,7 +175,7 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
                     } else if noisy {
                         Verdict::Noisy
                     } else {
-                        verdict(&judged, th.time)
+                        timed
                     },
                 });
             }
@@ -344,7 +351,7 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         if th.raw_speed {
             ", as measured"
         } else {
-            ", at equal core speed: over the cores' gauge ratio"
+            ", both as measured and at equal core speed: over the cores' gauge ratio"
         },
         count(Verdict::Slower),
         count(Verdict::Faster),
@@ -508,6 +515,10 @@ mod tests {
         assert_eq!(v, Verdict::Unchanged);
         assert!((core.unwrap() - 1.07).abs() < 1e-9);
         assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
+        // The same time on a core whose gauge read 6% faster: as measured it is unchanged,
+        // and a change must count both ways.
+        let (old, new) = (on(100.0, 8_000.0), on(100.0, 7_520.0));
+        assert_eq!(judge(false, &old, &new).0, Verdict::Unchanged);
         // 20% slower on the same core is slower either way.
         let new = on(120.0, 8_000.0);
         assert_eq!(judge(false, &old, &new).0, Verdict::Slower);
