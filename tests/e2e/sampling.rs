@@ -467,3 +467,43 @@ fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_onc
     assert!(rows[0]["sittings"].is_null(), "{}", rows[0]);
     assert_eq!(rows[0]["wet_ns"]["n"], 7);
 }
+
+#[test]
+fn long_render_jobs_get_a_second_sitting_too() {
+    let out = tempfile::tempdir().unwrap();
+    // Tens of milliseconds a frame at the default size: a long job.
+    let o = host(
+        &[
+            "run",
+            "--plugin",
+            "resvg",
+            "--suite",
+            "render",
+            "--assets",
+            "assets/hard/dash-tiny-period.svg",
+            "--out",
+            out.path().to_str().unwrap(),
+        ],
+        None,
+    );
+    let text = o.ok();
+    assert!(
+        o.stderr().contains("longer frames at 1/2 of the budget"),
+        "{}",
+        o.stderr()
+    );
+    let newest = crate::support::run_dirs(out.path())
+        .into_iter()
+        .max()
+        .unwrap();
+    let r = rows(&newest).pop().unwrap();
+    assert!(
+        r["wet_ns"]["median"].as_f64().unwrap() >= 10e6,
+        "a long job: {r}"
+    );
+    if r["noisy"].is_null() {
+        let s = r["sittings"]["wet_ns"].as_array().unwrap();
+        assert_eq!(s.len(), 2, "{r}");
+        assert!(text.contains("in 2 sittings"), "the table says so: {text}");
+    }
+}

@@ -45,8 +45,8 @@ pub fn span(a: &Estimate, b: &Estimate, medians: &[f64]) -> Estimate {
 }
 
 /// Merges `again`, a later sitting of the job of `row`, into `row`. A noisy sitting beside a
-/// clean one is left out (the clean one replaces it when it came first); two noisy ones merge
-/// and the row stays noisy.
+/// clean one is left out (the clean one replaces it when it came first, and with it every
+/// sitting a noisy row holds); two noisy ones merge and the row stays noisy.
 pub fn merge(row: &mut Row, again: Row) {
     if !again.is_ok() {
         return;
@@ -60,13 +60,18 @@ pub fn merge(row: &mut Row, again: Row) {
         return;
     }
     if row.noisy.is_some() && again.noisy.is_none() {
-        let (wall, left_out) = (row.wall_ns, row.sittings.as_ref().map_or(0, |s| s.left_out));
+        // Every sitting the noisy row holds is left out.
+        let left_out = row
+            .sittings
+            .as_ref()
+            .map_or(1, |s| s.left_out + s.count().max(1) as u32);
+        let wall = row.wall_ns;
         *row = Row {
             wall_ns: sum(wall, again.wall_ns),
             ..again
         };
         row.sittings = Some(Sittings {
-            left_out: left_out + 1,
+            left_out,
             ..first_sitting(row)
         });
         return;
@@ -209,6 +214,11 @@ mod tests {
         merge(&mut r, row(310.0, true));
         assert!(r.noisy.is_some());
         assert_eq!(r.wet.as_ref().unwrap().median, 305.0);
+        // A clean make-up sitting after two noisy ones: both of those are left out.
+        merge(&mut r, row(100.0, false));
+        assert!(r.noisy.is_none());
+        let s = r.sittings.as_ref().unwrap();
+        assert_eq!((s.wet_ns.as_slice(), s.left_out), ([100.0].as_slice(), 2));
     }
 
     #[test]

@@ -105,8 +105,10 @@ pub struct RunArgs {
     pub sittings: u32,
     /// Measure each short render or tessellation job (every timed series' median under 10 ms)
     /// in at least N sittings: its samples are taken within a second or less, which a slow
-    /// stretch of the machine can cover whole. 1: once, as every other job. Default 2, or 1
-    /// with fixed counts (`--frames`, `--dry`, `--tess-samples` mean exactly that many).
+    /// stretch of the machine can cover whole. Longer render jobs (not on a software adapter)
+    /// too, their later sittings at half the job budget. 1: once, as every other job. Default
+    /// 2, or 1 with fixed counts (`--frames`, `--dry`, `--tess-samples` mean exactly that
+    /// many).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
     pub short_sittings: Option<u32>,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a

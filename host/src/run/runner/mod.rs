@@ -60,7 +60,8 @@ pub struct RunOptions {
     /// Sittings of each timed job (1: measured once), merged into one row.
     pub sittings: u32,
     /// Sittings of each short render or tessellation job (its samples under
-    /// 10 ms, `remeasure::SHORT_MS`), at least; 1: as every other job.
+    /// 10 ms, `remeasure::SHORT_MS`) and each longer render job off a software adapter (at
+    /// half the budget after the first), at least; 1: as every other job.
     pub short_sittings: u32,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,

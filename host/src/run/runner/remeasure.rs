@@ -4,9 +4,12 @@
 //! tessellation jobs whose samples are short ([`SHORT_MS`]) in at least N: theirs are taken
 //! within a second or less, the VM this was built on has slow stretches of about that length
 //! that no gauge sees, and a worker process keeps a speed of its own, so one sitting's
-//! interval says little about the next run's. Each sitting runs in fresh workers; a row whose
-//! noisy sittings were left out gets one make-up sitting, and is `noisy` when it is still left
-//! with one clean sitting of two or more planned ([`too_few_sittings`]).
+//! interval says little about the next run's. The long render jobs ([`is_long_render`]) get
+//! those sittings too, the later ones at half the job budget: their samples span a second,
+//! which a slow stretch can still cover. Each sitting runs in fresh workers; a row left with
+//! fewer clean sittings than planned (noisy ones left out, or all of them noisy) gets up to
+//! two make-up sittings, and is `noisy` when it is still left with one clean sitting of two or
+//! more planned ([`too_few_sittings`]).
 //!
 //! `--remeasure-noisy`: each job flagged `noisy` measured once more at the end of the run.
 //! A clean second measurement replaces the first (and the rows that reuse it, such as the
@@ -38,16 +41,32 @@ pub fn is_short(row: &Row) -> bool {
             .all(|e| e.median < SHORT_MS * 1e6)
 }
 
+/// A render job is long when it is not short ([`is_short`]) and did not run on a software
+/// adapter (whose frames are llvmpipe's, a quarter of the budget and seconds a frame): its
+/// second sitting (`--short-sittings`) takes half the job budget
+/// ([`LONG_SITTING_SHARE`]).
+pub fn is_long_render(row: &Row) -> bool {
+    row.label.suite == Suite::Render
+        && (row.wet.is_some() || row.dry.is_some())
+        && !is_short(row)
+        && crate::run::plan::software_adapter(&row.device).is_none()
+}
+
+/// A long render job's later sittings take the job budget over this.
+pub const LONG_SITTING_SHARE: u64 = 2;
+
 impl Runner<'_> {
     /// Measures every timed, measured row of `rows` in `self.options.sittings - 1` more
-    /// passes, the short ones in at least `self.options.short_sittings - 1`; returns whether
-    /// the run was interrupted, and whether anything was measured again.
+    /// passes, the short ones and the long render ones ([`is_long_render`], at part of the
+    /// budget) in at least `self.options.short_sittings - 1`; returns whether the run was
+    /// interrupted, and whether anything was measured again.
     pub(super) fn more_sittings(
         &mut self,
         jobs: &[Job],
         rows: &mut [Row],
         reporter: &mut dyn Reporter,
     ) -> (bool, bool) {
+        // (row, whether it gets the short jobs' sittings)
         let timed: Vec<(usize, bool)> = (0..rows.len())
             .filter(|&i| {
                 let r = &rows[i];
@@ -55,7 +74,26 @@ impl Runner<'_> {
                     && !r.is_reused()
                     && (r.wet.is_some() || r.dry.is_some() || r.tessellate.is_some())
             })
-            .map(|i| (i, is_short(&rows[i])))
+            .map(|i| (i, is_short(&rows[i]) || is_long_render(&rows[i])))
+            .collect();
+        // The jobs as the short jobs' sittings measure them: a long render job at part of its
+        // budget.
+        let long: Vec<_> = timed
+            .iter()
+            .filter(|&&(i, _)| is_long_render(&rows[i]))
+            .map(|&(i, _)| rows[i].label.job)
+            .collect();
+        let part: Vec<Job> = jobs
+            .iter()
+            .map(|j| {
+                let mut j = j.clone();
+                if long.contains(&j.label.job) {
+                    let mut n = j.samples.unwrap_or(self.options.samples);
+                    n.budget_ms /= LONG_SITTING_SHARE;
+                    j.samples = Some(n);
+                }
+                j
+            })
             .collect();
         let (every, short) = (self.options.sittings, self.options.short_sittings);
         let mut measured = false;
@@ -68,13 +106,18 @@ impl Runner<'_> {
             if picked.is_empty() {
                 break;
             }
-            let why = if sitting <= every {
-                format!("sitting {sitting} of {every}, in fresh workers")
-            } else {
-                format!(
-                    "the short jobs' sitting {sitting} of {short}, in fresh workers; \
-                     --short-sittings: samples under {SHORT_MS} ms"
+            let (why, sitting_jobs) = if sitting <= every {
+                (
+                    format!("sitting {sitting} of {every}, in fresh workers"),
+                    jobs,
                 )
+            } else {
+                let why = format!(
+                    "the short jobs' sitting {sitting} of {short}, in fresh workers; \
+                     --short-sittings: samples under {SHORT_MS} ms, and longer frames at 1/\
+                     {LONG_SITTING_SHARE} of the budget"
+                );
+                (why, part.as_slice())
             };
             measured = true;
             // Each sitting in fresh workers: a process keeps its heap's physical pages, and
@@ -82,24 +125,48 @@ impl Runner<'_> {
             // process, 8% apart, on the VM this was built on).
             self.retire_workers();
             let merge = crate::measure::sittings::merge;
-            if self.again(jobs, rows, &picked, &why, reporter, merge) {
+            let pass = self.again(sitting_jobs, rows, &picked, &why, reporter, None, merge);
+            if pass == Pass::Interrupted {
                 return (true, measured);
             }
         }
         let planned = |is_short: bool| if is_short { every.max(short) } else { every };
-        // One make-up sitting for the rows whose noisy sittings were left out, fewer clean
-        // ones than planned being left: a slow stretch of a few seconds is past by now.
-        let makeup: Vec<usize> = timed
-            .iter()
-            .filter(|&&(i, is_short)| clean_sittings(&rows[i]) < planned(is_short) as usize)
-            .map(|&(i, _)| i)
-            .collect();
-        if !makeup.is_empty() {
-            let why = "a make-up sitting: one was measured under interference";
+        // Make-up sittings for the rows left with fewer clean sittings than planned (a noisy
+        // one has none), once the merged rows are judged against the whole run's fastest
+        // core: up to MAKEUPS passes, a slow stretch of a few seconds being past by then. A
+        // pass gives up after GIVE_UP make-ups in a row measured while other processes kept
+        // the machine busy: that has not passed, and measuring on under it only costs time.
+        if measured {
+            rejudge(rows, reporter);
+        }
+        for pass in 1..=MAKEUPS {
+            let makeup: Vec<usize> = timed
+                .iter()
+                .filter(|&&(i, is_short)| clean_sittings(&rows[i]) < planned(is_short) as usize)
+                .map(|&(i, _)| i)
+                .collect();
+            if makeup.is_empty() {
+                break;
+            }
+            let why = format!(
+                "make-up sitting {pass} of at most {MAKEUPS}: sittings were measured under \
+                 interference"
+            );
             self.retire_workers();
             let merge = crate::measure::sittings::merge;
-            if self.again(jobs, rows, &makeup, why, reporter, merge) {
-                return (true, measured);
+            let makeup_jobs = if every >= 2 { jobs } else { part.as_slice() };
+            match self.again(
+                makeup_jobs,
+                rows,
+                &makeup,
+                &why,
+                reporter,
+                Some(GIVE_UP),
+                merge,
+            ) {
+                Pass::Interrupted => return (true, measured),
+                Pass::GaveUp => break,
+                Pass::Done => {}
             }
         }
         for &(i, is_short) in &timed {
@@ -128,7 +195,7 @@ impl Runner<'_> {
             return false;
         }
         let why = "noisy, --remeasure-noisy";
-        self.again(jobs, rows, &noisy, why, reporter, |row, mut again| {
+        let pass = self.again(jobs, rows, &noisy, why, reporter, None, |row, mut again| {
             let first = row.noisy.clone().unwrap_or_default();
             if again.is_ok() && again.noisy.is_none() {
                 again.remeasured =
@@ -141,12 +208,15 @@ impl Runner<'_> {
                     .unwrap_or_else(|| format!("it ended {}", again.status));
                 row.remeasured = Some(format!("measured again, which was no better: {why}"));
             }
-        })
+        });
+        pass == Pass::Interrupted
     }
 
     /// One more pass over the jobs of `rows[picked]`: each measured again and folded into its
-    /// row by `fold`, which is reported again with the rows reusing it; `true` when the run
-    /// was interrupted.
+    /// row by `fold`, which is reported again with the rows reusing it. With `give_up`, the
+    /// pass stops after that many measurements in a row came out noisy while other processes
+    /// kept the machine busy.
+    #[allow(clippy::too_many_arguments)]
     fn again(
         &mut self,
         jobs: &[Job],
@@ -154,17 +224,19 @@ impl Runner<'_> {
         picked: &[usize],
         why: &str,
         reporter: &mut dyn Reporter,
+        give_up: Option<usize>,
         fold: impl Fn(&mut Row, Row),
-    ) -> bool {
+    ) -> Pass {
         // Each finished row is reported again, and so are the rows reusing it.
         let reported = picked.iter().map(|&i| 1 + reusing(jobs, &rows[i])).sum();
         reporter.event(&Event::Remeasuring {
             jobs: reported,
             why: why.to_string(),
         });
+        let mut noisy_in_a_row = 0;
         for &i in picked {
             if self.options.interrupt.load(Ordering::SeqCst) {
-                return true;
+                return Pass::Interrupted;
             }
             let id = rows[i].label.job;
             let Some(job) = jobs.iter().find(|j| j.label.job == id) else {
@@ -175,34 +247,78 @@ impl Runner<'_> {
                 title: format!("{} / {} ({why})", job.label.plugin, job.label.scene),
             });
             let Some(row) = self.measure(job, None, reporter) else {
-                return true;
+                return Pass::Interrupted;
+            };
+            noisy_in_a_row = if row.noisy.is_some() && others_busy(&row) {
+                noisy_in_a_row + 1
+            } else {
+                0
             };
             fold(&mut rows[i], row);
             report_with_reusers(jobs, rows, i, reporter);
+            if give_up.is_some_and(|n| noisy_in_a_row >= n) {
+                let message = format!(
+                    "{why}: stopped after {noisy_in_a_row} measurements in a row while other \
+                     processes kept the machine busy (the interference goes on)"
+                );
+                reporter.event(&Event::Warned { message: &message });
+                return Pass::GaveUp;
+            }
         }
-        false
+        Pass::Done
     }
 }
+
+/// Whether other processes kept the machine busy during `row`'s job. That goes on for as
+/// long as they run; a slow stretch of the virtual CPU passes within seconds.
+fn others_busy(row: &Row) -> bool {
+    row.interference
+        .as_ref()
+        .is_some_and(|i| i.others_cores >= crate::run::noise::OTHERS_CORES)
+}
+
+/// How a pass of [`Runner::again`] ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    /// Every picked job was measured again.
+    Done,
+    /// The run was interrupted.
+    Interrupted,
+    /// Too many measurements in a row came out noisy under other processes' work.
+    GaveUp,
+}
+
+/// Make-up passes at most, for rows left with fewer clean sittings than planned.
+const MAKEUPS: u32 = 2;
+
+/// A make-up pass stops after this many make-ups in a row came out noisy while other
+/// processes kept the machine busy.
+const GIVE_UP: usize = 3;
 
 /// Why `row`, planned in `planned` sittings, is noisy for lack of clean ones: those measured
 /// under interference were left out beside a clean one (see [`crate::measure::sittings::merge`]),
 /// and fewer than two are left, so its interval spans one sitting, which is what the sittings
 /// were planned to get past. `None` when it has two or more, or is noisy already.
 pub fn too_few_sittings(row: &Row, planned: u32) -> Option<String> {
-    let left_out = row.sittings.as_ref()?.left_out;
+    let s = row.sittings.as_ref().filter(|_| row.noisy.is_none())?;
     (planned >= 2 && clean_sittings(row) < 2).then(|| {
         format!(
-            "{left_out} of its {planned} sittings measured under interference (left out): its \
-             interval spans one sitting"
+            "{} of its {} sittings measured under interference (left out): its interval spans \
+             one sitting",
+            s.left_out,
+            s.left_out as usize + s.count()
         )
     })
 }
 
-/// How many clean sittings `row`'s estimates hold, where some were left out (`usize::MAX`
-/// for a row with none left out, or noisy: nothing to make up).
+/// How many clean sittings `row`'s estimates hold, where it was measured under interference:
+/// none for a noisy row measured in sittings, those left after its noisy ones were left out
+/// otherwise (`usize::MAX` for a row measured once, or with none left out: nothing to make
+/// up).
 fn clean_sittings(row: &Row) -> usize {
     match &row.sittings {
-        Some(s) if row.noisy.is_none() && s.left_out > 0 => s.count(),
+        Some(_) if row.noisy.is_some() => 0,
+        Some(s) if s.left_out > 0 => s.count(),
         _ => usize::MAX,
     }
 }
@@ -311,10 +427,64 @@ mod tests {
         // Two clean sittings beside a third left out hold up.
         r.sittings.as_mut().unwrap().wet_ns.push(51_000.0);
         assert_eq!(too_few_sittings(&r, 3), None);
-        // Noisy already: its own reason stands.
+        // Noisy already: its own reason stands, and it has no clean sitting to count: a
+        // make-up sitting is due.
         r.sittings.as_mut().unwrap().wet_ns.pop();
         r.noisy = Some("other processes used 90% of a core during the job".into());
         assert_eq!(too_few_sittings(&r, 2), None);
-        assert_eq!(clean_sittings(&r), usize::MAX);
+        assert_eq!(clean_sittings(&r), 0);
+        // Measured once, as planned: nothing to make up.
+        let mut once = row(Suite::Render, 0.05, None);
+        assert_eq!(clean_sittings(&once), usize::MAX);
+        once.noisy = r.noisy.clone();
+        assert_eq!(clean_sittings(&once), usize::MAX);
+    }
+
+    #[test]
+    fn the_sittings_count_in_the_reason_counts_those_left_out() {
+        // Three sittings measured (two, and a make-up), two of them left out.
+        let mut r = row(Suite::Render, 0.05, None);
+        r.sittings = Some(Sittings {
+            wet_ns: vec![50_000.0],
+            left_out: 2,
+            ..Sittings::default()
+        });
+        let why = too_few_sittings(&r, 2).unwrap();
+        assert!(why.starts_with("2 of its 3 sittings"), "{why}");
+    }
+
+    #[test]
+    fn long_render_jobs_off_software_adapters_get_a_part_sitting() {
+        let long = row(Suite::Render, 21.0, Some(26.0));
+        assert!(is_long_render(&long) && !is_short(&long));
+        // Short ones have their own sittings; tessellation and sweep rows are measured once.
+        assert!(!is_long_render(&row(Suite::Render, 0.3, Some(0.4))));
+        assert!(!is_long_render(&row(Suite::Tessellate, 21.0, None)));
+        assert!(!is_long_render(&row(Suite::Sweep, 21.0, None)));
+        // llvmpipe's frames: a quarter of the budget already, seconds a frame.
+        let mut soft = long.clone();
+        soft.device
+            .insert("adapter".into(), "llvmpipe (LLVM 15.0.6, 256 bits)".into());
+        assert!(!is_long_render(&soft));
+    }
+
+    #[test]
+    fn only_other_processes_work_ends_a_make_up_pass() {
+        use crate::measure::records::Interference;
+        let mut r = row(Suite::Render, 0.05, None);
+        r.interference = Some(Interference {
+            others_cores: 0.9,
+            ..Interference::for_test()
+        });
+        assert!(others_busy(&r));
+        // A slow core (the VM's slow stretch) passes: the pass goes on.
+        r.interference = Some(Interference {
+            others_cores: 0.01,
+            core_ns: Some(14_000.0),
+            ..Interference::for_test()
+        });
+        assert!(!others_busy(&r));
+        r.interference = None;
+        assert!(!others_busy(&r));
     }
 }
