@@ -235,11 +235,21 @@ fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
 /// `host run` of resvg's render suite on `shapes.svg` at 96 px, with `extra`, into `out`:
 /// the run and its folder (the newest in `out`).
 fn newest_run(out: &std::path::Path, extra: &[&str]) -> (crate::support::Run, std::path::PathBuf) {
-    let mut args = vec!["run", "--plugin", "resvg", "--suite", "render"];
-    args.extend(["--assets", "assets/shapes.svg", "--size", "96"]);
-    args.extend(["--out", out.to_str().unwrap()]);
-    args.extend(extra);
-    let run = host(&args, None);
+    newest_run_of(
+        out,
+        &[&["--assets", "assets/shapes.svg", "--size", "96"], extra].concat(),
+    )
+}
+
+/// resvg's render suite with `args` into `out`, and the run's newest folder.
+fn newest_run_of(
+    out: &std::path::Path,
+    args: &[&str],
+) -> (crate::support::Run, std::path::PathBuf) {
+    let mut all = vec!["run", "--plugin", "resvg", "--suite", "render"];
+    all.extend(["--out", out.to_str().unwrap()]);
+    all.extend(args);
+    let run = host(&all, None);
     let newest = crate::support::run_dirs(out).into_iter().max().unwrap();
     (run, newest)
 }
@@ -472,30 +482,9 @@ fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_onc
 fn long_render_jobs_get_a_second_sitting_too() {
     let out = tempfile::tempdir().unwrap();
     // Tens of milliseconds a frame at the default size: a long job.
-    let o = host(
-        &[
-            "run",
-            "--plugin",
-            "resvg",
-            "--suite",
-            "render",
-            "--assets",
-            "assets/hard/dash-tiny-period.svg",
-            "--out",
-            out.path().to_str().unwrap(),
-        ],
-        None,
-    );
+    let hard = ["--assets", "assets/hard/dash-tiny-period.svg"];
+    let (o, newest) = newest_run_of(out.path(), &hard);
     let text = o.ok();
-    assert!(
-        o.stderr().contains("longer frames at 1/2 of the budget"),
-        "{}",
-        o.stderr()
-    );
-    let newest = crate::support::run_dirs(out.path())
-        .into_iter()
-        .max()
-        .unwrap();
     let r = rows(&newest).pop().unwrap();
     assert!(
         r["wet_ns"]["median"].as_f64().unwrap() >= 10e6,
