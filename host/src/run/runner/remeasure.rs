@@ -135,7 +135,8 @@ impl Runner<'_> {
         // one has none), once the merged rows are judged against the whole run's fastest
         // core: up to MAKEUPS passes, a slow stretch of a few seconds being past by then. A
         // pass gives up after GIVE_UP make-ups in a row measured while other processes kept
-        // the machine busy: that has not passed, and measuring on under it only costs time.
+        // the machine busy: that has not passed, and measuring on under it only costs time;
+        // and no further pass follows one whose make-ups were mostly noisy too.
         if measured {
             rejudge(rows, reporter);
         }
@@ -166,7 +167,17 @@ impl Runner<'_> {
             ) {
                 Pass::Interrupted => return (true, measured),
                 Pass::GaveUp => break,
-                Pass::Done => {}
+                // Most make-ups noisy too: the machine has not settled, and another pass
+                // would mostly cost time.
+                Pass::Done { measured: m, noisy } if noisy * 2 > m && pass < MAKEUPS => {
+                    let message = format!(
+                        "{why}: {noisy} of its {m} make-ups were measured under interference \
+                         too; no further pass"
+                    );
+                    reporter.event(&Event::Warned { message: &message });
+                    break;
+                }
+                Pass::Done { .. } => {}
             }
         }
         for &(i, is_short) in &timed {
@@ -233,7 +244,7 @@ impl Runner<'_> {
             jobs: reported,
             why: why.to_string(),
         });
-        let mut noisy_in_a_row = 0;
+        let (mut noisy_in_a_row, mut measured, mut noisy) = (0, 0, 0);
         for &i in picked {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 return Pass::Interrupted;
@@ -249,6 +260,8 @@ impl Runner<'_> {
             let Some(row) = self.measure(job, None, reporter) else {
                 return Pass::Interrupted;
             };
+            measured += 1;
+            noisy += usize::from(row.noisy.is_some());
             noisy_in_a_row = if row.noisy.is_some() && others_busy(&row) {
                 noisy_in_a_row + 1
             } else {
@@ -265,7 +278,7 @@ impl Runner<'_> {
                 return Pass::GaveUp;
             }
         }
-        Pass::Done
+        Pass::Done { measured, noisy }
     }
 }
 
@@ -280,8 +293,13 @@ fn others_busy(row: &Row) -> bool {
 /// How a pass of [`Runner::again`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Pass {
-    /// Every picked job was measured again.
-    Done,
+    /// Every picked job was measured again: how many, and how many of those noisy.
+    Done {
+        /// Jobs measured.
+        measured: usize,
+        /// Of those, measured noisy.
+        noisy: usize,
+    },
     /// The run was interrupted.
     Interrupted,
     /// Too many measurements in a row came out noisy under other processes' work.
