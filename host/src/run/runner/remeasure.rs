@@ -169,7 +169,7 @@ impl Runner<'_> {
                 Pass::GaveUp => break,
                 // Most make-ups noisy too: the machine has not settled, and another pass
                 // would mostly cost time.
-                Pass::Done { measured: m, noisy } if noisy * 2 > m && pass < MAKEUPS => {
+                Pass::Done { measured: m, noisy } if !settled(m, noisy) && pass < MAKEUPS => {
                     let message = format!(
                         "{why}: {noisy} of its {m} make-ups were measured under interference \
                          too; no further pass"
@@ -304,6 +304,12 @@ enum Pass {
     Interrupted,
     /// Too many measurements in a row came out noisy under other processes' work.
     GaveUp,
+}
+
+/// Whether a make-up pass of `measured` jobs, `noisy` of them measured under interference,
+/// says the machine has settled enough for another: at least half came out clean.
+fn settled(measured: usize, noisy: usize) -> bool {
+    noisy * 2 <= measured
 }
 
 /// Make-up passes at most, for rows left with fewer clean sittings than planned.
@@ -484,6 +490,15 @@ mod tests {
         soft.device
             .insert("adapter".into(), "llvmpipe (LLVM 15.0.6, 256 bits)".into());
         assert!(!is_long_render(&soft));
+    }
+
+    #[test]
+    fn a_second_make_up_pass_follows_only_a_mostly_clean_first() {
+        // Most of a pass's make-ups noisy again: the machine has not settled.
+        assert!(!settled(63, 54));
+        assert!(settled(24, 10));
+        assert!(settled(4, 2));
+        assert!(settled(0, 0));
     }
 
     #[test]
