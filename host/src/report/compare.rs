@@ -152,16 +152,21 @@ pub fn compare(old: &[Row], new: &[Row], th: Thresholds) -> Comparison {
                 // The gauge says how fast the core ran, not how much of the plugin's work
                 // depends on that: a change counts only where it counts both as measured and
                 // at equal core speed (their gauges a few percent apart is noise of its own).
-                let at_core = |g: f64| Change {
-                    ratio: change.ratio / g,
-                    low: change.low / g,
-                    high: change.high / g,
-                };
-                let judged = |c: &Change| verdict(c, th.time);
+                let raw = verdict(&change, th.time);
                 let timed = match core.filter(|_| !th.raw_speed) {
-                    Some(g) if judged(&at_core(g)) == judged(&change) => judged(&change),
-                    Some(_) => Verdict::Unchanged,
-                    None => judged(&change),
+                    Some(g) => {
+                        let at_core = Change {
+                            ratio: change.ratio / g,
+                            low: change.low / g,
+                            high: change.high / g,
+                        };
+                        if verdict(&at_core, th.time) == raw {
+                            raw
+                        } else {
+                            Verdict::Unchanged
+                        }
+                    }
+                    None => raw,
                 };
                 c.timings.push(TimingChange {
                     job: job.clone(),

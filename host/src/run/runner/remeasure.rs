@@ -77,15 +77,16 @@ impl Runner<'_> {
             .map(|i| (i, is_short(&rows[i]) || is_long_render(&rows[i])))
             .collect();
         // The jobs as the short jobs' sittings measure them: a long render job at part of its
-        // budget.
+        // budget (the run's jobs themselves where there is none).
         let long: Vec<_> = timed
             .iter()
             .filter(|&&(i, _)| is_long_render(&rows[i]))
             .map(|&(i, _)| rows[i].label.job)
             .collect();
-        let part: Vec<Job> = jobs
-            .iter()
-            .map(|j| {
+        let part: std::borrow::Cow<[Job]> = if long.is_empty() {
+            jobs.into()
+        } else {
+            let at_part = |j: &Job| {
                 let mut j = j.clone();
                 if long.contains(&j.label.job) {
                     let mut n = j.samples.unwrap_or(self.options.samples);
@@ -93,8 +94,9 @@ impl Runner<'_> {
                     j.samples = Some(n);
                 }
                 j
-            })
-            .collect();
+            };
+            jobs.iter().map(at_part).collect::<Vec<_>>().into()
+        };
         let (every, short) = (self.options.sittings, self.options.short_sittings);
         let mut measured = false;
         for sitting in 2..=every.max(short) {
@@ -117,7 +119,7 @@ impl Runner<'_> {
                      --short-sittings: samples under {SHORT_MS} ms, and longer frames at 1/\
                      {LONG_SITTING_SHARE} of the budget"
                 );
-                (why, part.as_slice())
+                (why, &*part)
             };
             measured = true;
             // Each sitting in fresh workers: a process keeps its heap's physical pages, and
@@ -155,7 +157,7 @@ impl Runner<'_> {
             );
             self.retire_workers();
             let merge = crate::measure::sittings::merge;
-            let makeup_jobs = if every >= 2 { jobs } else { part.as_slice() };
+            let makeup_jobs = if every >= 2 { jobs } else { &*part };
             match self.again(
                 makeup_jobs,
                 rows,
