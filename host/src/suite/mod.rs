@@ -71,9 +71,9 @@ impl crate::run::event::Reporter for RowSender {
     }
 }
 
-/// Runs untimed jobs on `parallel` runners at once (one worker per plugin each), jobs dealt
-/// round-robin; rows are reported as they finish and returned in job order. With 1, one
-/// runner in this thread, as timed suites need.
+/// Runs untimed jobs on `parallel` runners at once (one worker per plugin each), each taking
+/// the next job when it is free; rows are reported as they finish and returned in job order.
+/// With 1, one runner in this thread, as timed suites need.
 pub(crate) fn run_tool_jobs_on(
     plugins: &[LoadedPlugin],
     scenes: &[plan::SceneEntry],
@@ -97,15 +97,14 @@ pub(crate) fn run_tool_jobs_on(
             jobs: jobs.len(),
         });
         let (tx, rx) = std::sync::mpsc::channel();
+        let next = std::sync::atomic::AtomicUsize::new(0);
         let mut rows = std::thread::scope(|scope| -> Result<Vec<crate::measure::Row>> {
             let mut handles = Vec::new();
-            for k in 0..parallel {
-                let share: Vec<plan::Job> =
-                    jobs.iter().skip(k).step_by(parallel).cloned().collect();
-                let (options, tx) = (options.clone(), tx.clone());
+            for _ in 0..parallel {
+                let (options, tx, next) = (options.clone(), tx.clone(), &next);
                 handles.push(scope.spawn(move || -> std::io::Result<()> {
                     let mut runner = Runner::new(plugins, scenes, options)?;
-                    runner.run(&share, vec![], &mut RowSender(tx));
+                    runner.run_shared(jobs, next, vec![], &mut RowSender(tx));
                     Ok(())
                 }));
             }

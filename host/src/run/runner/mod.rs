@@ -17,7 +17,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::io::{Read, Seek, SeekFrom};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc::RecvTimeoutError;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -520,6 +520,18 @@ impl<'a> Runner<'a> {
         done: Vec<Row>,
         reporter: &mut dyn Reporter,
     ) -> (Vec<Row>, bool) {
+        self.run_shared(jobs, &AtomicUsize::new(0), done, reporter)
+    }
+
+    /// [`Runner::run`], taking the jobs still to do one at a time from `next`, a queue shared
+    /// with other runners: a runner that drew a long job does not hold back the rest.
+    pub fn run_shared(
+        &mut self,
+        jobs: &[Job],
+        next: &AtomicUsize,
+        done: Vec<Row>,
+        reporter: &mut dyn Reporter,
+    ) -> (Vec<Row>, bool) {
         let run_dir = self.options.run_dir.clone();
         let finished: std::collections::HashSet<_> = done.iter().map(|r| r.label.job).collect();
         let todo: Vec<&Job> = jobs
@@ -538,7 +550,7 @@ impl<'a> Runner<'a> {
         for r in &rows {
             self.note_scaling_cap(r, &mut capped);
         }
-        for job in todo {
+        while let Some(&job) = todo.get(next.fetch_add(1, Ordering::SeqCst)) {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 interrupted = true;
                 break;
