@@ -4,6 +4,11 @@
 use crate::support::{host, only_run_dir, rows};
 
 fn run(extra: &[&str], out: &std::path::Path) -> Vec<serde_json::Value> {
+    run_with_output(extra, out).0
+}
+
+/// [`run`], with what the host printed.
+fn run_with_output(extra: &[&str], out: &std::path::Path) -> (Vec<serde_json::Value>, String) {
     let mut args = vec!["run", "--plugin", "resvg", "--suite", "render"];
     args.extend([
         "--assets",
@@ -13,8 +18,9 @@ fn run(extra: &[&str], out: &std::path::Path) -> Vec<serde_json::Value> {
     ]);
     args.extend(["--size", "128", "--out", out.to_str().unwrap()]);
     args.extend(extra);
-    host(&args, None).ok();
-    rows(&only_run_dir(out))
+    let r = host(&args, None);
+    let printed = r.ok() + &r.stderr();
+    (rows(&only_run_dir(out)), printed)
 }
 
 /// One busy loop per core.
@@ -28,6 +34,21 @@ fn busy_loops() -> Vec<std::process::Child> {
                 .unwrap()
         })
         .collect()
+}
+
+/// Sittings, make-ups and the rows they leave noisy never count past the jobs announced
+/// (`[21/20]` was printed for rows judged noisy at the end, after their make-ups).
+fn counts_within_total(printed: &str) {
+    for line in printed.lines().filter(|l| l.starts_with('[')) {
+        let Some((done, total)) = line[1..]
+            .split_once(']')
+            .and_then(|(c, _)| c.split_once('/'))
+        else {
+            continue;
+        };
+        let (done, total): (u32, u32) = (done.parse().unwrap(), total.parse().unwrap());
+        assert!(done <= total, "{line}\n{printed}");
+    }
 }
 
 fn stop(loops: Vec<std::process::Child>) {
@@ -81,8 +102,9 @@ fn a_busy_machine_flags_its_rows_noisy_and_compare_does_not_judge_them() {
     // One busy loop per core beside the second run.
     let loops = busy_loops();
     let busy_out = tempfile::tempdir().unwrap();
-    let busy = run(&[], busy_out.path());
+    let (busy, printed) = run_with_output(&[], busy_out.path());
     stop(loops);
+    counts_within_total(&printed);
     let noisy: Vec<&serde_json::Value> = busy.iter().filter(|r| r["noisy"].is_string()).collect();
     assert!(!noisy.is_empty(), "no row saw the busy loops: {busy:?}");
     for r in &noisy {
@@ -172,7 +194,8 @@ fn remeasure_noisy_measures_each_noisy_job_again_and_one_row_per_job_stands() {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     stop(loops);
-    runner.join().unwrap().ok();
+    let printed = runner.join().unwrap();
+    counts_within_total(&(printed.ok() + &printed.stderr()));
     let lines = rows(&only_run_dir(out.path()));
     let mut by_job: std::collections::BTreeMap<u64, Vec<&serde_json::Value>> = Default::default();
     for r in &lines {

@@ -182,10 +182,11 @@ impl Runner<'_> {
                 Pass::Done { .. } => {}
             }
         }
+        // A verdict on rows already reported: they replace those (not jobs finished again).
         for &(i, is_short) in &timed {
             if let Some(why) = too_few_sittings(&rows[i], planned(is_short)) {
                 rows[i].noisy = Some(why);
-                report_with_reusers(jobs, rows, i, reporter);
+                report_with_reusers(jobs, rows, i, reporter, true);
             }
         }
         (false, measured)
@@ -270,7 +271,7 @@ impl Runner<'_> {
                 0
             };
             fold(&mut rows[i], row);
-            report_with_reusers(jobs, rows, i, reporter);
+            report_with_reusers(jobs, rows, i, reporter, false);
             if give_up.is_some_and(|n| noisy_in_a_row >= n) {
                 let message = format!(
                     "{why}: stopped after {noisy_in_a_row} measurements in a row while other \
@@ -357,15 +358,25 @@ fn reusing(jobs: &[Job], row: &Row) -> usize {
 }
 
 /// Reports `rows[i]` finished again, and the rows reusing it, which take its measurement.
-fn report_with_reusers(jobs: &[Job], rows: &mut [Row], i: usize, reporter: &mut dyn Reporter) {
-    reporter.event(&Event::JobFinished { row: &rows[i] });
+fn report_with_reusers(
+    jobs: &[Job],
+    rows: &mut [Row],
+    i: usize,
+    reporter: &mut dyn Reporter,
+    rejudged: bool,
+) {
+    let report = |reporter: &mut dyn Reporter, row: &Row| match rejudged {
+        true => reporter.event(&Event::Rejudged { row }),
+        false => reporter.event(&Event::JobFinished { row }),
+    };
+    report(reporter, &rows[i]);
     let id = rows[i].label.job;
     for reuser in jobs.iter().filter(|j| j.same_as == Some(id)) {
         let Some(k) = rows.iter().position(|r| r.label.job == reuser.label.job) else {
             continue;
         };
         let row = rows[i].reused_as(&reuser.label);
-        reporter.event(&Event::JobFinished { row: &row });
+        report(reporter, &row);
         rows[k] = row;
     }
 }
