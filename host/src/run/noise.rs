@@ -320,7 +320,7 @@ fn core_or_drift(i: &Interference, wet_ns: &[u64]) -> Option<String> {
              before and after the job"
         ))
     } else {
-        drift(wet_ns)
+        drift(wet_ns).or_else(|| two_speeds(wet_ns))
     }
 }
 
@@ -407,9 +407,34 @@ pub fn drift(samples: &[u64]) -> Option<String> {
     let change = mb / ma - 1.0;
     (change.abs() > DRIFT).then(|| {
         format!(
-            "drift: the second half of the frames is {:.0}% {} than the first",
+            "drift: the second half of the samples is {:.0}% {} than the first",
             change.abs() * 100.0,
             if change > 0.0 { "slower" } else { "faster" }
+        )
+    })
+}
+
+/// The median of `samples` over their fastest fifth's slowest ([`two_speeds`]) past this: a
+/// fifth of the samples or more ran this much faster than the median.
+pub const TWO_SPEEDS: f64 = 1.25;
+
+/// A job measured at two speeds: the fastest fifth of `samples` (5 or more) ran over
+/// [`TWO_SPEEDS`] times faster than their median. The VM this was built on has stretches that
+/// slow lyon's calls 1.7x while the core's gauge reads 1.1x (thesis-triangle at 19,881
+/// primitives: 11.8 ms and 19.7 ms calls in one job), whatever their order, which a drift
+/// check misses; a steady job's fifth is within a few percent of its median.
+pub fn two_speeds(samples: &[u64]) -> Option<String> {
+    if samples.len() < 5 {
+        return None;
+    }
+    let mut v = samples.to_vec();
+    v.sort_unstable();
+    let (fast, median) = (v[v.len() / 5] as f64, v[v.len() / 2] as f64);
+    (fast > 0.0 && median / fast > TWO_SPEEDS).then(|| {
+        format!(
+            "two speeds: the fastest fifth of its {} samples ran {:.2}x faster than their median",
+            v.len(),
+            median / fast
         )
     })
 }
@@ -417,6 +442,27 @@ pub fn drift(samples: &[u64]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn samples_at_two_speeds_are_told_from_steady_ones_and_from_drift() {
+        // Three calls at 11.8 ms among five at 19.7 ms, interleaved: no drift, two speeds.
+        let calls = [
+            19_700, 11_800, 19_600, 19_800, 11_700, 19_700, 11_900, 19_650,
+        ];
+        assert_eq!(drift(&calls), None);
+        let why = two_speeds(&calls).unwrap();
+        assert!(
+            why.contains("fastest fifth of its 8 samples ran 1.67x faster"),
+            "{why}"
+        );
+        // A steady job with one fast and one slow outlier is not.
+        let steady = [
+            1_000, 1_010, 990, 1_020, 700, 1_005, 1_400, 995, 1_000, 1_010,
+        ];
+        assert_eq!(two_speeds(&steady), None);
+        // Nor are fewer than five samples.
+        assert_eq!(two_speeds(&[10, 20, 20, 20]), None);
+    }
 
     fn at(start: Instant, ms: u64, busy_ms: u64) -> Probe {
         Probe {

@@ -20,6 +20,9 @@ impl Runner<'_> {
         let run_dir = self.options.run_dir.clone();
         let started = std::time::Instant::now();
         let mut core = None;
+        // A tessellation job's calls, in order, for the noise verdict (a render job's frames
+        // are in its row).
+        let mut calls = Vec::new();
         let mut row = match settled {
             Some(status) => Row::failed(job.label.clone(), status, None),
             None => match self.execute(job) {
@@ -39,6 +42,7 @@ impl Runner<'_> {
                 }
                 Ok(Samples::Tessellate(samples)) => {
                     core = samples.core;
+                    calls.clone_from(&samples.times_ns);
                     let scene = match job.kind {
                         JobKind::Tessellate {
                             measure_error: true,
@@ -75,7 +79,11 @@ impl Runner<'_> {
                 let (interference, why, busy) = crate::run::noise::judge(
                     &before,
                     &after,
-                    &row.frames_ns,
+                    if row.frames_ns.is_empty() {
+                        &calls
+                    } else {
+                        &row.frames_ns
+                    },
                     busy_before,
                     crate::run::noise::speed_baseline(after.speed),
                     core.map(|g| (g, crate::run::gauge::baseline(Some(g.core_ns)))),
