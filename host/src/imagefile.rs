@@ -21,6 +21,14 @@ pub fn write(path: &Path, width: u32, height: u32, rgba: &[u8]) -> std::io::Resu
     w.finish().map_err(std::io::Error::other)
 }
 
+/// A PNG's width and height, from its header alone.
+pub fn size(path: &Path) -> std::io::Result<(u32, u32)> {
+    let decoder = png::Decoder::new(BufReader::new(File::open(path)?));
+    let reader = decoder.read_info().map_err(std::io::Error::other)?;
+    let info = reader.info();
+    Ok((info.width, info.height))
+}
+
 /// Reads a PNG as straight-alpha RGBA8.
 pub fn read(path: &Path) -> std::io::Result<Rgba> {
     let mut decoder = png::Decoder::new(BufReader::new(File::open(path)?));
@@ -52,4 +60,19 @@ pub fn read(path: &Path) -> std::io::Result<Rgba> {
         height: info.height,
         data,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_written_png_reads_back_and_its_header_gives_its_size() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("a.png");
+        let rgba: Vec<u8> = (0..3 * 2 * 4).map(|i| i as u8).collect();
+        super::write(&path, 3, 2, &rgba).unwrap();
+        assert_eq!(super::size(&path).unwrap(), (3, 2));
+        let back = super::read(&path).unwrap();
+        assert_eq!((back.width, back.height, back.data), (3, 2, rgba));
+        assert!(super::size(&dir.path().join("missing.png")).is_err());
+    }
 }

@@ -305,7 +305,7 @@ pub fn scenes(cases: &[TestCase], options: &SceneOptions) -> Vec<SceneEntry> {
         .map(|c| (c.name.clone(), c.svg.clone()))
         .collect();
     let mut entries = crate::run::plan::load_scenes_parallel(&files, options);
-    let sizes = crate::analyze::par_map(cases, |c| reference(&c.png).map(|r| (r.width, r.height)));
+    let sizes = crate::analyze::par_map(cases, |c| crate::imagefile::size(&c.png).ok());
     for (e, size) in entries.iter_mut().zip(sizes) {
         e.size = size;
     }
