@@ -116,6 +116,8 @@ pub struct Runner<'a> {
     noise: Option<(crate::run::noise::Probe, crate::run::noise::Probe)>,
     /// When the last judged job ended with other processes busy.
     busy_at: Option<Instant>,
+    /// When this runner's first run began (make-ups take a share of the time since).
+    started: Option<Instant>,
 }
 
 impl RunOptions {
@@ -190,6 +192,7 @@ impl<'a> Runner<'a> {
             sandboxes: HashMap::new(),
             noise: None,
             busy_at: None,
+            started: None,
             options,
         })
     }
@@ -532,6 +535,7 @@ impl<'a> Runner<'a> {
         done: Vec<Row>,
         reporter: &mut dyn Reporter,
     ) -> (Vec<Row>, bool) {
+        self.started.get_or_insert_with(Instant::now);
         let run_dir = self.options.run_dir.clone();
         let finished: std::collections::HashSet<_> = done.iter().map(|r| r.label.job).collect();
         let todo: Vec<&Job> = jobs

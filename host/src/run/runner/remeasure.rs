@@ -24,6 +24,7 @@ use crate::measure::{Row, Suite};
 use crate::run::event::{Event, Reporter};
 use crate::run::plan::Job;
 use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
 
 /// A render or tessellation job is short when each of its timed series' medians is under this
 /// many milliseconds (see `--short-sittings`).
@@ -142,6 +143,14 @@ impl Runner<'_> {
         if measured {
             rejudge(rows, reporter);
         }
+        // On a VM in a slow stretch for minutes most make-ups come out noisy too: they get a
+        // share of the run's time so far, and the rows left stay noisy.
+        let budget = makeup_budget(self.started.map_or(Duration::ZERO, |t| t.elapsed()));
+        let limits = Limits {
+            give_up: GIVE_UP,
+            deadline: Instant::now() + budget,
+            budget,
+        };
         for pass in 1..=MAKEUPS {
             let makeup: Vec<usize> = timed
                 .iter()
@@ -164,11 +173,11 @@ impl Runner<'_> {
                 &makeup,
                 &why,
                 reporter,
-                Some(GIVE_UP),
+                Some(limits),
                 merge,
             ) {
                 Pass::Interrupted => return (true, measured),
-                Pass::GaveUp => break,
+                Pass::GaveUp | Pass::OutOfTime => break,
                 // Most make-ups noisy too: the machine has not settled, and another pass
                 // would mostly cost time.
                 Pass::Done { measured: m, noisy } if !settled(m, noisy) && pass < MAKEUPS => {
@@ -238,7 +247,7 @@ impl Runner<'_> {
         picked: &[usize],
         why: &str,
         reporter: &mut dyn Reporter,
-        give_up: Option<usize>,
+        limits: Option<Limits>,
         fold: impl Fn(&mut Row, Row),
     ) -> Pass {
         // Each finished row is reported again, and so are the rows reusing it.
@@ -251,6 +260,16 @@ impl Runner<'_> {
         for &i in picked {
             if self.options.interrupt.load(Ordering::SeqCst) {
                 return Pass::Interrupted;
+            }
+            if let Some(l) = limits.filter(|l| Instant::now() >= l.deadline) {
+                let message = format!(
+                    "{why}: stopped at the make-ups' time budget ({:.1} s, a {MAKEUP_SHARE_TEXT} of \
+                     the run's time before them); {} rows not made up stay as measured",
+                    l.budget.as_secs_f64(),
+                    picked.len() - measured
+                );
+                reporter.event(&Event::Warned { message: &message });
+                return Pass::OutOfTime;
             }
             let id = rows[i].label.job;
             let Some(job) = jobs.iter().find(|j| j.label.job == id) else {
@@ -272,7 +291,7 @@ impl Runner<'_> {
             };
             fold(&mut rows[i], row);
             report_with_reusers(jobs, rows, i, reporter, false);
-            if give_up.is_some_and(|n| noisy_in_a_row >= n) {
+            if limits.is_some_and(|l| noisy_in_a_row >= l.give_up) {
                 let message = format!(
                     "{why}: stopped after {noisy_in_a_row} measurements in a row while other \
                      processes kept the machine busy (the interference goes on)"
@@ -307,6 +326,27 @@ enum Pass {
     Interrupted,
     /// Too many measurements in a row came out noisy under other processes' work.
     GaveUp,
+    /// The make-ups' time budget ran out.
+    OutOfTime,
+}
+
+/// What ends a make-up pass early: `give_up` noisy make-ups in a row under other processes'
+/// work, or the `deadline` (`budget` after the make-ups began).
+#[derive(Clone, Copy, Debug)]
+struct Limits {
+    give_up: usize,
+    deadline: Instant,
+    budget: Duration,
+}
+
+/// The make-ups' share of the run's time before them.
+const MAKEUP_SHARE: u32 = 4;
+const MAKEUP_SHARE_TEXT: &str = "quarter";
+
+/// The time the make-ups of a run that took `before` until them may take: a
+/// [`MAKEUP_SHARE`]th of it, and 2 s at least (a short run's few rows).
+fn makeup_budget(before: Duration) -> Duration {
+    (before / MAKEUP_SHARE).max(Duration::from_secs(2))
 }
 
 /// Whether a make-up pass of `measured` jobs, `noisy` of them measured under interference,
@@ -512,6 +552,19 @@ mod tests {
         assert!(settled(24, 10));
         assert!(settled(4, 2));
         assert!(settled(0, 0));
+    }
+
+    #[test]
+    fn make_ups_take_a_quarter_of_the_run_before_them_and_two_seconds_at_least() {
+        // A 36 s run before its make-ups on a VM in a slow stretch: 9 s more at most.
+        assert_eq!(
+            makeup_budget(Duration::from_secs(36)),
+            Duration::from_secs(9)
+        );
+        assert_eq!(
+            makeup_budget(Duration::from_secs(1)),
+            Duration::from_secs(2)
+        );
     }
 
     #[test]
