@@ -466,7 +466,7 @@ fn the_host_cost_is_measured_beside_the_results() {
 }
 
 #[test]
-fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_once() {
+fn short_jobs_are_measured_in_fresh_sittings_by_default_tiny_ones_in_three_and_fixed_counts_once() {
     let out = tempfile::tempdir().unwrap();
     let run = |extra: &[&str]| {
         let (o, newest) = newest_run(out.path(), extra);
@@ -478,22 +478,28 @@ fn short_jobs_are_measured_in_two_fresh_sittings_by_default_and_fixed_counts_onc
     };
     let (o, rows) = run(&[]);
     let text = o.ok();
-    assert!(
-        o.stderr()
-            .contains("the short jobs' sitting 2 of 2, in fresh workers"),
-        "{}",
-        o.stderr()
-    );
+    for pass in [
+        "the short jobs' sitting 2 of 2, in fresh workers",
+        "the tiny jobs' sitting 3, in fresh workers",
+    ] {
+        assert!(o.stderr().contains(pass), "{pass}: {}", o.stderr());
+    }
     assert_eq!(rows.len(), 1);
     let r = &rows[0];
-    assert!(
-        r["wet_ns"]["median"].as_f64().unwrap() < 10e6,
-        "a short job: {r}"
-    );
+    // Every series under a millisecond: a tiny job, one sitting more than a short one.
+    for series in ["wet_ns", "dry_ns"] {
+        assert!(
+            r[series]["median"].as_f64().unwrap() < 1e6,
+            "a tiny job: {r}"
+        );
+    }
     if r["noisy"].is_null() {
-        let s = r["sittings"]["wet_ns"].as_array().unwrap();
-        assert_eq!(s.len(), 2, "{r}");
-        assert!(text.contains("in 2 sittings"), "the table says so: {text}");
+        let s = r["sittings"]["wet_ns"].as_array().unwrap().len();
+        let left_out = r["sittings"]["left_out"].as_u64().unwrap_or(0) as usize;
+        // Three planned; one of them left out is not made up (two are a short job's).
+        assert!(s >= 2 && s + left_out >= 3, "{r}");
+        let says = format!("in {s} sittings");
+        assert!(text.contains(&says), "the table says {says}: {text}");
     }
     // `--frames N` means exactly N: one sitting.
     let (_, rows) = run(&["--frames", "7"]);

@@ -113,6 +113,48 @@ pub fn merge(row: &mut Row, again: Row) {
     row.sittings = Some(s);
 }
 
+/// A clean sitting whose gauge of the worker's core read over this share slower than the
+/// fastest of its job's sittings ran on a slower core (the gauge is steady to a few percent):
+/// on a VM its samples ran slower too, often by more than the gauge (resvg on a degenerate
+/// quad: 136 us at a gauge 11% slow beside 87 and 94 us), and a row's gauge is its sittings'
+/// mean, so one such sitting moves it far enough that `host compare` cannot judge the row.
+pub const SLOW_SITTING: f64 = 0.10;
+
+/// `row` merged again from `measured`, every sitting of its job as measured: from the clean
+/// ones whose gauge is within [`SLOW_SITTING`] of the fastest of them, where at least two are
+/// and others are not (those left out are counted, and every sitting's wall time kept).
+/// `None` where nothing is left out.
+pub fn without_slow(row: &Row, measured: &[Row]) -> Option<Row> {
+    let clean: Vec<&Row> = measured
+        .iter()
+        .filter(|r| r.is_ok() && r.noisy.is_none())
+        .collect();
+    let gauges = clean
+        .iter()
+        .map(|r| gauge(r))
+        .collect::<Option<Vec<f64>>>()?;
+    let fastest = gauges.iter().copied().fold(f64::INFINITY, f64::min);
+    let keep: Vec<&Row> = clean
+        .iter()
+        .zip(&gauges)
+        .filter(|(_, &g)| g <= fastest * (1.0 + SLOW_SITTING))
+        .map(|(r, _)| *r)
+        .collect();
+    if keep.len() < 2 || keep.len() == clean.len() {
+        return None;
+    }
+    let mut merged = keep[0].clone();
+    for r in &keep[1..] {
+        merge(&mut merged, (*r).clone());
+    }
+    let noisy_left_out = (measured.len() - clean.len()) as u32;
+    if let Some(s) = merged.sittings.as_mut() {
+        s.left_out = noisy_left_out + (clean.len() - keep.len()) as u32;
+    }
+    merged.wall_ns = row.wall_ns;
+    Some(merged)
+}
+
 /// A row's gauge of its worker's core (ns a burst).
 fn gauge(row: &Row) -> Option<f64> {
     row.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)
@@ -173,6 +215,16 @@ mod tests {
         r
     }
 
+    /// A clean sitting with its worker's core gauged at `core_ns`.
+    fn gauged(wet: f64, core_ns: f64) -> Row {
+        let mut r = row(wet, false);
+        r.interference = Some(crate::measure::records::Interference {
+            core_ns: Some(core_ns),
+            ..crate::measure::records::Interference::for_test()
+        });
+        r
+    }
+
     #[test]
     fn two_sittings_span_both_intervals_and_medians() {
         let mut r = row(100.0, false);
@@ -223,14 +275,6 @@ mod tests {
 
     #[test]
     fn the_rows_gauge_is_its_sittings_mean() {
-        let gauged = |wet: f64, core_ns: f64| {
-            let mut r = row(wet, false);
-            r.interference = Some(crate::measure::records::Interference {
-                core_ns: Some(core_ns),
-                ..crate::measure::records::Interference::for_test()
-            });
-            r
-        };
         let mut r = gauged(100.0, 8_000.0);
         merge(&mut r, gauged(110.0, 9_000.0));
         merge(&mut r, gauged(105.0, 7_000.0));
@@ -250,5 +294,48 @@ mod tests {
         let mut r = gauged(100.0, 8_000.0);
         merge(&mut r, row(110.0, false));
         assert!(r.sittings.as_ref().unwrap().core_ns.is_empty());
+    }
+
+    #[test]
+    fn sittings_on_a_slower_core_are_left_out_whatever_their_order() {
+        // resvg's degenerate quad in one run: the first sitting 11% slow, and 50% slower.
+        let measured = [
+            gauged(136.0, 6_780.0),
+            gauged(93.0, 6_400.0),
+            gauged(87.0, 6_090.0),
+        ];
+        let mut r = measured[0].clone();
+        for m in &measured[1..] {
+            merge(&mut r, m.clone());
+        }
+        assert_eq!(r.wet.as_ref().unwrap().median, 93.0);
+        let t = without_slow(&r, &measured).expect("the slow sitting is left out");
+        let s = t.sittings.as_ref().unwrap();
+        assert_eq!(
+            (s.wet_ns.as_slice(), s.left_out),
+            ([93.0, 87.0].as_slice(), 1)
+        );
+        assert_eq!(t.interference.as_ref().unwrap().core_ns, Some(6_245.0));
+        assert_eq!(t.wet.as_ref().unwrap().median, 90.0);
+        assert!(t.wet.as_ref().unwrap().median_ci_high < 100.0);
+        // Every sitting's time was spent.
+        assert_eq!(t.wall_ns, Some(300));
+        // Within the share of each other: nothing left out.
+        let close = [gauged(100.0, 6_000.0), gauged(101.0, 6_500.0)];
+        assert!(without_slow(&close[0], &close).is_none());
+        // Only one within it: two sittings are kept at least, so nothing is.
+        let two = [gauged(100.0, 6_000.0), gauged(130.0, 7_000.0)];
+        assert!(without_slow(&two[0], &two).is_none());
+        // A noisy sitting was left out already: counted beside the slow one.
+        let mut noisy = gauged(300.0, 9_000.0);
+        noisy.noisy = Some("busy".into());
+        let four = [
+            noisy,
+            gauged(136.0, 6_780.0),
+            gauged(93.0, 6_400.0),
+            gauged(87.0, 6_090.0),
+        ];
+        let t = without_slow(&four[1], &four).unwrap();
+        assert_eq!(t.sittings.as_ref().unwrap().left_out, 2);
     }
 }

@@ -104,11 +104,11 @@ pub struct RunArgs {
     #[arg(long, default_value_t = 1, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
     pub sittings: u32,
     /// Measure each short render or tessellation job (every timed series' median under 10 ms)
-    /// in at least N sittings: its samples are taken within a second or less, which a slow
+    /// in at least N sittings, a tiny one (under 1 ms) in N+1 where N is 2 or more, the last
+    /// at a quarter of the budget: its samples are taken within a second or less, which a slow
     /// stretch of the machine can cover whole. Longer render jobs (not on a software adapter)
     /// too, their later sittings at half the job budget. 1: once, as every other job. Default
-    /// 2, or 1 with fixed counts (`--frames`, `--dry`, `--tess-samples` mean exactly that
-    /// many).
+    /// 2, or 1 with fixed counts (`--frames`, `--dry`, `--tess-samples` mean exactly that many).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=5))]
     pub short_sittings: Option<u32>,
     /// Do not measure the host's own cost at the end of the run (null plugin per frame, a

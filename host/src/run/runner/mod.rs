@@ -61,7 +61,8 @@ pub struct RunOptions {
     pub sittings: u32,
     /// Sittings of each short render or tessellation job (its samples under
     /// 10 ms, `remeasure::SHORT_MS`) and each longer render job off a software adapter (at
-    /// half the budget after the first), at least; 1: as every other job.
+    /// half the budget after the first), at least, and one more of a tiny job (under 1 ms,
+    /// `remeasure::TINY_MS`) where this is 2 or more; 1: as every other job.
     pub short_sittings: u32,
     /// Whether render rows are compared with a reference image.
     pub accuracy: bool,

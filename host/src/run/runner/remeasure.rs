@@ -1,7 +1,8 @@
 //! Jobs measured again. `--sittings N`: every timed job measured in N sittings, each a whole
 //! pass of the run after the one before, merged into one row whose intervals span them (see
 //! [`crate::measure::sittings`]). `--short-sittings N` (2 by default): the render and
-//! tessellation jobs whose samples are short ([`SHORT_MS`]) in at least N: theirs are taken
+//! tessellation jobs whose samples are short ([`SHORT_MS`]) in at least N, the tiny ones
+//! ([`TINY_MS`]) in N+1 where N is 2 or more: theirs are taken
 //! within a second or less, the VM this was built on has slow stretches of about that length
 //! that no gauge sees, and a worker process keeps a speed of its own, so one sitting's
 //! interval says little about the next run's. The long render jobs ([`is_long_render`]) get
@@ -23,6 +24,8 @@ use super::Runner;
 use crate::measure::{Row, Suite};
 use crate::run::event::{Event, Reporter};
 use crate::run::plan::Job;
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
@@ -33,13 +36,51 @@ pub const SHORT_MS: f64 = 10.0;
 /// Whether `row` is a short job: a render or tessellation row whose timed series' medians are
 /// all under [`SHORT_MS`].
 pub fn is_short(row: &Row) -> bool {
+    all_under(row, SHORT_MS)
+}
+
+/// A short job is tiny when each of its timed series' medians is under this many milliseconds:
+/// it gets one sitting more than `--short-sittings` (where that is 2 or more). Such a job's
+/// frames take microseconds, and a fresh worker process gives them a speed of its own that no
+/// gauge sees (resvg on a 1e-3 px sliver: 25 to 45 us by the process, five sittings in a row
+/// ranging 26 to 35 us), so two sittings often land at one speed in one run and at the other
+/// in the next.
+pub const TINY_MS: f64 = 1.0;
+
+/// A tiny job's sitting past `--short-sittings` takes the job budget over this: it is there
+/// to sample one more worker process's speed, and its samples take microseconds.
+pub const TINY_SITTING_SHARE: u64 = 4;
+
+/// Whether `row` is a tiny job ([`TINY_MS`]).
+pub fn is_tiny(row: &Row) -> bool {
+    all_under(row, TINY_MS)
+}
+
+/// Whether `row` is a render or tessellation row whose timed series' medians are all under
+/// `ms` milliseconds.
+fn all_under(row: &Row, ms: f64) -> bool {
     let series = [&row.wet, &row.dry, &row.tessellate];
     matches!(row.label.suite, Suite::Render | Suite::Tessellate)
         && series.iter().any(|e| e.is_some())
         && series
             .iter()
             .filter_map(|e| e.as_ref())
-            .all(|e| e.median < SHORT_MS * 1e6)
+            .all(|e| e.median < ms * 1e6)
+}
+
+/// The sittings `row` is planned in: `every` (`--sittings`), at least `short`
+/// (`--short-sittings`) for a short or long render job, and one more than that for a tiny one
+/// where `short` is 2 or more. With `bonus` false, without that one more: the sittings a row
+/// is made up to (a tiny row with one of its three left out has the two of a short one).
+pub fn planned_sittings(row: &Row, every: u32, short: u32, bonus: bool) -> u32 {
+    let short = if bonus && short >= 2 && is_tiny(row) {
+        short + 1
+    } else if is_short(row) || is_long_render(row) {
+        short
+    } else {
+        1
+    };
+    every.max(short)
 }
 
 /// A render job is long when it is not short ([`is_short`]) and did not run on a software
@@ -67,44 +108,65 @@ impl Runner<'_> {
         rows: &mut [Row],
         reporter: &mut dyn Reporter,
     ) -> (bool, bool) {
-        // (row, whether it gets the short jobs' sittings)
-        let timed: Vec<(usize, bool)> = (0..rows.len())
+        // (row, the sittings it is planned in, and made up to)
+        let (every, short) = (self.options.sittings, self.options.short_sittings);
+        let timed: Vec<(usize, u32, u32)> = (0..rows.len())
             .filter(|&i| {
                 let r = &rows[i];
                 r.is_ok()
                     && !r.is_reused()
                     && (r.wet.is_some() || r.dry.is_some() || r.tessellate.is_some())
             })
-            .map(|i| (i, is_short(&rows[i]) || is_long_render(&rows[i])))
+            .map(|i| {
+                let plan = |bonus| planned_sittings(&rows[i], every, short, bonus);
+                (i, plan(true), plan(false))
+            })
             .collect();
         // The jobs as the short jobs' sittings measure them: a long render job at part of its
         // budget (the run's jobs themselves where there is none).
         let long: Vec<_> = timed
             .iter()
-            .filter(|&&(i, _)| is_long_render(&rows[i]))
-            .map(|&(i, _)| rows[i].label.job)
+            .filter(|&&(i, _, _)| is_long_render(&rows[i]))
+            .map(|&(i, _, _)| rows[i].label.job)
             .collect();
-        let part: std::borrow::Cow<[Job]> = if long.is_empty() {
-            jobs.into()
-        } else {
-            let at_part = |j: &Job| {
+        // The jobs at a share of their budget: those of `only`, or all.
+        let at_share = |only: Option<&[crate::run::protocol::JobId]>, share: u64| {
+            let at = |j: &Job| {
                 let mut j = j.clone();
-                if long.contains(&j.label.job) {
+                if only.is_none_or(|ids| ids.contains(&j.label.job)) {
                     let mut n = j.samples.unwrap_or(self.options.samples);
-                    n.budget_ms /= LONG_SITTING_SHARE;
+                    n.budget_ms /= share;
                     j.samples = Some(n);
                 }
                 j
             };
-            jobs.iter().map(at_part).collect::<Vec<_>>().into()
+            jobs.iter().map(at).collect::<Vec<_>>()
         };
-        let (every, short) = (self.options.sittings, self.options.short_sittings);
+        let part: std::borrow::Cow<[Job]> = if long.is_empty() {
+            jobs.into()
+        } else {
+            at_share(Some(&long), LONG_SITTING_SHARE).into()
+        };
+        // The tiny jobs' sitting, the only jobs it measures, at part of their budget.
+        let tiny = at_share(None, TINY_SITTING_SHARE);
+        let most = timed.iter().map(|&(_, n, _)| n).max().unwrap_or(1);
+        // Every sitting of each job as measured (the first as it stood before the second),
+        // so that those on a slower core can be left out whatever their order.
+        let sittings_of: RefCell<HashMap<_, Vec<Row>>> = RefCell::default();
+        let merge = |row: &mut Row, again: Row| {
+            sittings_of
+                .borrow_mut()
+                .entry(row.label.job)
+                .or_insert_with(|| vec![row.clone()])
+                .push(again.clone());
+            crate::measure::sittings::merge(row, again);
+        };
         let mut measured = false;
-        for sitting in 2..=every.max(short) {
+        for sitting in 2..=most {
             let picked: Vec<usize> = timed
                 .iter()
-                .filter(|&&(_, is_short)| sitting <= every || (is_short && sitting <= short))
-                .map(|&(i, _)| i)
+                .filter(|&&(_, planned, _)| sitting <= planned)
+                .map(|&(i, _, _)| i)
                 .collect();
             if picked.is_empty() {
                 break;
@@ -115,25 +177,31 @@ impl Runner<'_> {
                     jobs,
                 )
             } else {
-                let why = format!(
-                    "the short jobs' sitting {sitting} of {short}, in fresh workers; \
-                     --short-sittings: samples under {SHORT_MS} ms, and longer frames at 1/\
-                     {LONG_SITTING_SHARE} of the budget"
-                );
-                (why, &*part)
+                let why = if sitting <= short {
+                    format!(
+                        "the short jobs' sitting {sitting} of {short}, in fresh workers; \
+                         --short-sittings: samples under {SHORT_MS} ms, and longer frames at 1/\
+                         {LONG_SITTING_SHARE} of the budget"
+                    )
+                } else {
+                    format!(
+                        "the tiny jobs' sitting {sitting}, in fresh workers: samples under \
+                         {TINY_MS} ms get one more than --short-sittings, at 1/\
+                         {TINY_SITTING_SHARE} of the budget"
+                    )
+                };
+                (why, if sitting <= short { &*part } else { &tiny[..] })
             };
             measured = true;
             // Each sitting in fresh workers: a process keeps its heap's physical pages, and
             // with them a speed of its own (resvg's dry samples sat at 44 or 48 us by the
             // process, 8% apart, on the VM this was built on).
             self.retire_workers();
-            let merge = crate::measure::sittings::merge;
             let pass = self.again(sitting_jobs, rows, &picked, &why, reporter, None, merge);
             if pass == Pass::Interrupted {
                 return (true, measured);
             }
         }
-        let planned = |is_short: bool| if is_short { every.max(short) } else { every };
         // Make-up sittings for the rows left with fewer clean sittings than planned (a noisy
         // one has none), once the merged rows are judged against the whole run's fastest
         // core: up to MAKEUPS passes, a slow stretch of a few seconds being past by then. A
@@ -154,8 +222,8 @@ impl Runner<'_> {
         for pass in 1..=MAKEUPS {
             let makeup: Vec<usize> = timed
                 .iter()
-                .filter(|&&(i, is_short)| clean_sittings(&rows[i]) < planned(is_short) as usize)
-                .map(|&(i, _)| i)
+                .filter(|&&(i, _, needed)| clean_sittings(&rows[i]) < needed as usize)
+                .map(|&(i, _, _)| i)
                 .collect();
             if makeup.is_empty() {
                 break;
@@ -165,7 +233,6 @@ impl Runner<'_> {
                  interference"
             );
             self.retire_workers();
-            let merge = crate::measure::sittings::merge;
             let makeup_jobs = if every >= 2 { jobs } else { &*part };
             match self.again(
                 makeup_jobs,
@@ -191,9 +258,20 @@ impl Runner<'_> {
                 Pass::Done { .. } => {}
             }
         }
+        // Sittings on a core over SLOW_SITTING slower than their job's fastest are left out
+        // where two others are not; the rows replace those reported.
+        let sittings_of = sittings_of.into_inner();
+        for &(i, _, _) in &timed {
+            let (row, sittings) = (&rows[i], sittings_of.get(&rows[i].label.job));
+            let trimmed = sittings.and_then(|s| crate::measure::sittings::without_slow(row, s));
+            if let Some(t) = trimmed.filter(|_| row.noisy.is_none()) {
+                rows[i] = t;
+                report_with_reusers(jobs, rows, i, reporter, true);
+            }
+        }
         // A verdict on rows already reported: they replace those (not jobs finished again).
-        for &(i, is_short) in &timed {
-            if let Some(why) = too_few_sittings(&rows[i], planned(is_short)) {
+        for &(i, planned, _) in &timed {
+            if let Some(why) = too_few_sittings(&rows[i], planned) {
                 rows[i].noisy = Some(why);
                 report_with_reusers(jobs, rows, i, reporter, true);
             }
@@ -486,6 +564,27 @@ mod tests {
         let mut bare = row(Suite::Render, 0.05, None);
         bare.wet = None;
         assert!(!is_short(&bare));
+    }
+
+    #[test]
+    fn tiny_jobs_get_one_sitting_more_and_are_made_up_to_the_short_ones() {
+        let tiny = row(Suite::Render, 0.03, Some(0.05));
+        let short = row(Suite::Render, 2.0, Some(0.05));
+        let long = row(Suite::Render, 21.0, None);
+        let scaling = row(Suite::Scaling, 0.03, None);
+        assert!(is_tiny(&tiny) && !is_tiny(&short) && is_short(&short));
+        // (every, short, with the tiny jobs' one more) -> sittings
+        let plan = |r: &Row, every, short, bonus| planned_sittings(r, every, short, bonus);
+        assert_eq!(plan(&tiny, 1, 2, true), 3);
+        assert_eq!(plan(&tiny, 1, 2, false), 2);
+        assert_eq!(plan(&short, 1, 2, true), 2);
+        assert_eq!(plan(&long, 1, 2, true), 2);
+        assert_eq!(plan(&scaling, 1, 2, true), 1);
+        // Measured once (fixed counts, --short-sittings 1): no tiny sitting either.
+        assert_eq!(plan(&tiny, 1, 1, true), 1);
+        // --sittings N is every job's floor.
+        assert_eq!(plan(&scaling, 3, 2, true), 3);
+        assert_eq!(plan(&tiny, 4, 2, true), 4);
     }
 
     #[test]
