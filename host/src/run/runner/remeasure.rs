@@ -39,12 +39,9 @@ pub fn is_short(row: &Row) -> bool {
     all_under(row, SHORT_MS)
 }
 
-/// A short job is tiny when each of its timed series' medians is under this many milliseconds:
-/// it gets one sitting more than `--short-sittings` (where that is 2 or more). Such a job's
-/// frames take microseconds, and a fresh worker process gives them a speed of its own that no
-/// gauge sees (resvg on a 1e-3 px sliver: 25 to 45 us by the process, five sittings in a row
-/// ranging 26 to 35 us), so two sittings often land at one speed in one run and at the other
-/// in the next.
+/// A short job is tiny when each of its timed series' medians is under this many ms: one
+/// sitting more than `--short-sittings` (2 or more), since a fresh worker gives microsecond
+/// frames a speed of its own no gauge sees (resvg on a 1e-3 px sliver: 25 to 45 us).
 pub const TINY_MS: f64 = 1.0;
 
 /// A tiny job's sitting past `--short-sittings` takes the job budget over this: it is there
@@ -122,8 +119,7 @@ impl Runner<'_> {
                 (i, plan(true), plan(false))
             })
             .collect();
-        // The jobs as the short jobs' sittings measure them: a long render job at part of its
-        // budget (the run's jobs themselves where there is none).
+        // The short jobs' sittings measure a long render job at part of its budget.
         let long: Vec<_> = timed
             .iter()
             .filter(|&&(i, _, _)| is_long_render(&rows[i]))
@@ -147,18 +143,25 @@ impl Runner<'_> {
         } else {
             at_share(Some(&long), LONG_SITTING_SHARE).into()
         };
-        // The tiny jobs' sitting, the only jobs it measures, at part of their budget.
-        let tiny = at_share(None, TINY_SITTING_SHARE);
         let most = timed.iter().map(|&(_, n, _)| n).max().unwrap_or(1);
-        // Every sitting of each job as measured (the first as it stood before the second),
-        // so that those on a slower core can be left out whatever their order.
+        // The tiny jobs' sitting (where planned), the only jobs it measures, at part of budget.
+        let tiny = (most > every.max(short)).then(|| at_share(None, TINY_SITTING_SHARE));
+        // Each sitting as measured of the jobs planned in three or more (two are kept at
+        // least), so that those on a slower core can be left out whatever their order.
+        let three: Vec<_> = timed
+            .iter()
+            .filter(|&&(_, planned, _)| planned >= 3)
+            .map(|&(i, _, _)| rows[i].label.job)
+            .collect();
         let sittings_of: RefCell<HashMap<_, Vec<Row>>> = RefCell::default();
         let merge = |row: &mut Row, again: Row| {
-            sittings_of
-                .borrow_mut()
-                .entry(row.label.job)
-                .or_insert_with(|| vec![row.clone()])
-                .push(again.clone());
+            if three.contains(&row.label.job) {
+                sittings_of
+                    .borrow_mut()
+                    .entry(row.label.job)
+                    .or_insert_with(|| vec![row.clone()])
+                    .push(again.clone());
+            }
             crate::measure::sittings::merge(row, again);
         };
         let mut measured = false;
@@ -190,7 +193,14 @@ impl Runner<'_> {
                          {TINY_SITTING_SHARE} of the budget"
                     )
                 };
-                (why, if sitting <= short { &*part } else { &tiny[..] })
+                (
+                    why,
+                    if sitting <= short {
+                        &*part
+                    } else {
+                        tiny.as_deref().unwrap_or(jobs)
+                    },
+                )
             };
             measured = true;
             // Each sitting in fresh workers: a process keeps its heap's physical pages, and
@@ -262,9 +272,11 @@ impl Runner<'_> {
         // where two others are not; the rows replace those reported.
         let sittings_of = sittings_of.into_inner();
         for &(i, _, _) in &timed {
-            let (row, sittings) = (&rows[i], sittings_of.get(&rows[i].label.job));
-            let trimmed = sittings.and_then(|s| crate::measure::sittings::without_slow(row, s));
-            if let Some(t) = trimmed.filter(|_| row.noisy.is_none()) {
+            let sittings = sittings_of.get(&rows[i].label.job);
+            let Some(sittings) = sittings.filter(|_| rows[i].noisy.is_none()) else {
+                continue;
+            };
+            if let Some(t) = crate::measure::sittings::without_slow(&rows[i], sittings) {
                 rows[i] = t;
                 report_with_reusers(jobs, rows, i, reporter, true);
             }
