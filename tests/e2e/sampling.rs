@@ -525,3 +525,51 @@ fn long_render_jobs_get_a_second_sitting_too() {
         assert!(text.contains("in 2 sittings"), "the table says so: {text}");
     }
 }
+
+#[test]
+fn frames_whose_thread_lost_its_cpu_are_left_out_and_counted() {
+    // The faulty renderer spins 1 ms a frame on its CPU, and every tenth frame sleeps 4 ms
+    // first: a sample holding that frame was off its CPU for most of it.
+    crate::support::ensure_plugins();
+    let square: &[u8] = br#"<svg xmlns="http://www.w3.org/2000/svg" width="20" height="20"><rect width="10" height="10"/></svg>"#;
+    let scenes = crate::support::scene_dir(&[], &[("stall@render.svg", square)]);
+    let out = tempfile::tempdir().unwrap();
+    let faulty = crate::support::plugin_file("vgpu_fixture_faulty");
+    let args = [
+        "run",
+        "--plugin",
+        faulty.to_str().unwrap(),
+        "--suite",
+        "render",
+        "--assets",
+        scenes.path().to_str().unwrap(),
+        "--short-sittings",
+        "1",
+        "--out",
+        out.path().to_str().unwrap(),
+    ];
+    host(&args, None).ok();
+    let row = &rows(&only_run_dir(out.path()))[0];
+    let interrupted = row["interference"]["interrupted_samples"]
+        .as_u64()
+        .unwrap_or(0);
+    let frames: Vec<u64> = row["frames_ns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_u64().unwrap())
+        .collect();
+    // On a machine so busy (other tests) that most samples lost the CPU, none is judged so,
+    // or too few were left to leave the rest out: the row says it is noisy instead.
+    if interrupted == 0 && row["noisy"].is_string() {
+        return;
+    }
+    assert!(interrupted > 0, "{row}");
+    // A kept sample holds no sleep: its frames average under the 2.5 ms that one sleeping
+    // frame in a batch of two gives (alone in a sample, 5 ms).
+    assert!(frames.iter().all(|&f| f < 2_500_000), "{frames:?}");
+    assert!(
+        row["interference"]["slow_core_samples"].as_u64().unwrap() >= interrupted,
+        "{row}"
+    );
+}

@@ -57,18 +57,27 @@ pub struct Interference {
     /// speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub core_ns: Option<f64>,
+    /// The kind of gauge `core_ns` was read with ([`crate::run::gauge::GAUGE_KIND`]; none in
+    /// rows of hosts before kinds): gauges of two kinds are not compared.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub gauge_kind: Option<u32>,
     /// `core_ns` over the run's fast core speed (the 2nd percentile of its jobs' gauges: of
     /// those so far as the job ends, of the whole run's once it is done).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub core_ratio: Option<f64>,
     /// Samples left out because the core ran slow while they were taken (its gauge over
-    /// 1.25x the job's fastest).
+    /// 1.25x the job's fastest) or because they were interrupted.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub slow_core_samples: u32,
     /// Samples kept though taken while the core ran slow: too few were taken at its fast
     /// speed to leave them out, so the row mixes two speeds (and is `noisy`).
     #[serde(default, skip_serializing_if = "is_zero")]
     pub slow_core_kept: u32,
+    /// Of `slow_core_samples`, those whose thread lost its CPU for over 3% of the sample (the
+    /// hypervisor or another process ran on its virtual CPU; see
+    /// [`crate::run::gauge::INTERRUPTED`]).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub interrupted_samples: u32,
 }
 
 fn is_zero(v: &u32) -> bool {

@@ -40,6 +40,8 @@ impl super::records::Interference {
             core_ratio: None,
             slow_core_samples: 0,
             slow_core_kept: 0,
+            interrupted_samples: 0,
+            gauge_kind: None,
         }
     }
 }

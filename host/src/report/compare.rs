@@ -405,9 +405,15 @@ pub fn machine_differs(o: &Row, n: &Row) -> bool {
 /// [`CORE_DIFFERS`] (farther apart the pair is not judged), a timing scales with it: two
 /// back-to-back runs at this VM's fast speed, whose gauges differed by a few percent, agreed
 /// within 5% on 75% of their clean timings as measured and on 90% divided by it.
+/// Gauges of two kinds ([`crate::run::gauge::GAUGE_KIND`]) are not compared: the pair is
+/// judged as rows without a gauge are.
 pub fn core_ratio(o: &Row, n: &Row) -> Option<f64> {
-    let a = o.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)?;
-    let b = n.interference.as_ref()?.core_ns.filter(|&g| g > 0.0)?;
+    let (o, n) = (o.interference.as_ref()?, n.interference.as_ref()?);
+    if o.gauge_kind != n.gauge_kind {
+        return None;
+    }
+    let a = o.core_ns.filter(|&g| g > 0.0)?;
+    let b = n.core_ns.filter(|&g| g > 0.0)?;
     Some(b / a)
 }
 
@@ -528,6 +534,12 @@ mod tests {
         let new = on(120.0, 8_000.0);
         assert_eq!(judge(false, &old, &new).0, Verdict::Slower);
         assert_eq!(judge(true, &old, &new).0, Verdict::Slower);
+        // A gauge of another kind (an older host's) is not a core speed to divide by.
+        let (old, mut new) = (on(100.0, 8_000.0), on(108.0, 5_000.0));
+        new.interference.as_mut().unwrap().gauge_kind = Some(2);
+        assert_eq!(core_ratio(&old, &new), None);
+        assert!(!machine_differs(&old, &new));
+        assert_eq!(judge(false, &old, &new), (Verdict::Slower, None));
         // Rows joined from sittings are judged at their sittings' mean gauge.
         let (mut old, mut new) = (on(100.0, 8_000.0), on(108.0, 8_560.0));
         join_sittings(std::slice::from_mut(&mut old), vec![on(100.0, 8_000.0)]);

@@ -76,10 +76,17 @@ pub fn machine_line(rows: &[Row]) -> Option<String> {
         .iter()
         .filter_map(|r| Some(r.interference.as_ref()?.slow_core_samples))
         .sum();
-    let left_out = if left_out > 0 {
-        format!(", {left_out} samples left out (taken while the core ran slow)")
-    } else {
-        String::new()
+    let interrupted: u32 = rows
+        .iter()
+        .filter_map(|r| Some(r.interference.as_ref()?.interrupted_samples))
+        .sum();
+    let left_out = match (left_out, interrupted) {
+        (0, _) => String::new(),
+        (n, 0) => format!(", {n} samples left out (taken while the core ran slow)"),
+        (n, i) => format!(
+            ", {n} samples left out (taken while the core ran slow; {i} of them interrupted: \
+             the worker's thread lost its CPU)"
+        ),
     };
     Some(format!(
         "{what} {:.1} us at the median job, {:.2}x its fastest ({:.1} us); {slow} jobs measured \
@@ -266,6 +273,20 @@ mod tests {
         assert!(
             line.starts_with("the workers' cores: a burst of arithmetic after each sample took 14.0 us at the median job, 1.75x its fastest (8.0 us)")
                 && line.ends_with("20 samples left out (taken while the core ran slow)"),
+            "{line}"
+        );
+        let mut interrupted = gauged;
+        interrupted[0]
+            .interference
+            .as_mut()
+            .unwrap()
+            .interrupted_samples = 2;
+        let line = machine_line(&interrupted).unwrap();
+        assert!(
+            line.ends_with(
+                "20 samples left out (taken while the core ran slow; 2 of them interrupted: the \
+                 worker's thread lost its CPU)"
+            ),
             "{line}"
         );
     }

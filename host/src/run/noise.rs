@@ -250,8 +250,9 @@ pub fn judge(
             (Some(a), Some(b)) => b.saturating_sub(a) as f64,
             _ => 0.0,
         };
-    let others = (busy - ours).max(0.0);
     let steal = after.steal_ns.saturating_sub(before.steal_ns) as f64;
+    // Steal is in the machine's busy time, but it is no process's: judged apart.
+    let others = (busy - ours - steal).max(0.0);
     let i = Interference {
         load_before: before.load1,
         load_after: after.load1,
@@ -262,10 +263,13 @@ pub fn judge(
         memory_ns: faster(before, after, |s| s.memory_ns),
         compute_ns: faster(before, after, |s| s.compute_ns),
         core_ns: core.map(|(g, _)| g.core_ns as f64),
+        gauge_kind: core.map(|_| crate::run::gauge::GAUGE_KIND),
         core_ratio: core.and_then(|(g, base)| Some(g.core_ns as f64 / base.filter(|&b| b > 0.0)?)),
         slow_core_samples: core.map_or(0, |(g, _)| g.left_out),
         slow_core_kept: core.map_or(0, |(g, _)| g.slow_kept),
+        interrupted_samples: core.map_or(0, |(g, _)| g.interrupted),
     };
+
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
     let measured = others >= floor && i.others_cores >= OTHERS_CORES;
@@ -308,7 +312,8 @@ fn core_or_drift(i: &Interference, wet_ns: &[u64]) -> Option<String> {
     } else if i.slow_core_kept > 0 {
         Some(format!(
             "the worker's core slowed down during the job: {} of its samples taken at over \
-             {SLOW_CORE}x its fastest gauge were kept (too few were taken at its fast speed)",
+             {SLOW_CORE}x its fastest gauge or interrupted were kept (too few were taken at its \
+             fast speed)",
             i.slow_core_kept
         ))
     } else if let Some(r) = i
@@ -492,6 +497,29 @@ mod tests {
     }
 
     #[test]
+    fn steal_makes_a_job_noisy_even_where_its_interrupted_samples_were_left_out() {
+        let t = Instant::now();
+        // 40 ms stolen in a 200 ms job (20% of a core), and no other process: steal is not
+        // counted as other processes' CPU.
+        let (before, mut after) = (at(t, 0, 0), at(t, 200, 40));
+        after.steal_ns = 40_000_000;
+        let (i, why, busy) = judge(&before, &after, &[], false, None, None);
+        assert!(why.unwrap().contains("stole 20% of a core") && !busy);
+        assert_eq!(i.others_cores, 0.0);
+        // The worker left out the samples that lost their CPU, but a hypervisor stealing
+        // this much runs neighbours beside the samples it left alone too.
+        let gauge = CoreGauge {
+            core_ns: 8_000,
+            left_out: 2,
+            interrupted: 2,
+            ..CoreGauge::default()
+        };
+        let (i, why, _) = judge(&before, &after, &[], false, None, Some((gauge, None)));
+        assert!(why.unwrap().contains("stole 20%"));
+        assert_eq!(i.interrupted_samples, 2);
+    }
+
+    #[test]
     fn rows_are_judged_again_against_the_whole_runs_fastest_core() {
         use crate::measure::{JobLabel, Status, Suite};
         // A run that began in a slow stretch (gauge 12 us) and went fast (8 us) after its
@@ -606,7 +634,7 @@ mod tests {
         let gauge = |core_ns, left_out| CoreGauge {
             core_ns,
             left_out,
-            slow_kept: 0,
+            ..CoreGauge::default()
         };
         let judged = |core| {
             judge(

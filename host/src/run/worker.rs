@@ -12,7 +12,7 @@ use abi_stable::std_types::{RResult, RSlice};
 use vgpu_plugin_api::{ErrorKind, PixelFormat, Pixels, PluginError, RendererBox, Scene};
 
 use crate::load;
-use crate::run::gauge::{faster, keep, keep_floor, record, Gauged};
+use crate::run::gauge::{faster, keep, keep_floor, record, Gauged, SampleClock};
 use crate::run::protocol::{
     Failure, FailureKind, RenderJob, RenderSamples, Reply, Request, Samples, Stage, TessJob,
     TessSamples,
@@ -329,6 +329,7 @@ pub fn render_job(
         // One range per pair, or per sample when batched (as wet samples are).
         let batched = (dry_batch > 1).then(|| span("dry (batch)"));
         let pair_span = |what: &str| (dry_batch == 1).then(|| span(what));
+        let clock = SampleClock::start();
         for _ in 0..dry_batch {
             let g = pair_span("prepare");
             let t0 = Instant::now();
@@ -345,7 +346,8 @@ pub fn render_job(
         }
         drop(batched);
         prepare_ns.push(prepare.as_nanos() as u64 / dry_batch as u64);
-        dry.push(pair.as_nanos() as u64 / dry_batch as u64);
+        let frames = dry_batch as u64;
+        dry.push(pair.as_nanos() as u64 / frames, &clock, frames);
     }
     if n.target_ci == 0.0 && dry.len() == n.dry {
         dry_end = Stop::Fixed;
@@ -388,13 +390,13 @@ pub fn render_job(
         }
         trace::mark(&format!("{plugin}/{scene_name}/wet sample {i}"));
         let g = span("render");
-        let t = Instant::now();
+        let clock = SampleClock::start();
         for _ in 0..batch {
             check(Stage::Render, r.render())?;
         }
-        let ns = nanos(t) / batch as u64;
+        let ns = clock.wall_ns();
         drop(g);
-        wet.push(ns);
+        wet.push(ns / batch as u64, &clock, batch as u64);
     }
     if n.target_ci == 0.0 && wet.len() == n.wet {
         wet_end = Stop::Fixed;
@@ -528,13 +530,13 @@ pub fn tessellate_job(module: load::Module, job: &TessJob) -> Result<TessSamples
         // The previous output is freed before the call, as a caller reusing its buffers would.
         drop(std::mem::take(&mut last.meshes));
         outputs.clear();
-        let t = Instant::now();
+        let clock = SampleClock::start();
         for _ in 0..batch {
             outputs.push(check(Stage::Tessellate, tess.tessellate(&scene, knobs))?);
         }
-        let ns = nanos(t) / batch as u64;
+        let ns = clock.wall_ns();
         last = outputs.pop().expect("a batch has one call or more");
-        times.push(ns);
+        times.push(ns / batch as u64, &clock, batch as u64);
     }
     drop(outputs);
     let fastest = times.fastest();
