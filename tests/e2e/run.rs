@@ -164,11 +164,23 @@ fn unknown_plugin_names_the_known_ones() {
 
 #[test]
 fn bad_knob_value_is_refused_before_running() {
+    let out = tempfile::tempdir().unwrap();
+    let dir = out.path().to_str().unwrap();
     let run = host(
-        &["run", "--plugin", "resvg", "--knob", "anti_alias=maybe"],
+        &[
+            "run",
+            "--plugin",
+            "resvg",
+            "--knob",
+            "anti_alias=maybe",
+            "--out",
+            dir,
+        ],
         None,
     );
     assert_eq!(run.code(), Some(2), "a usage error");
+    // Refused before the run folder is made (an empty one was left behind).
+    assert_eq!(std::fs::read_dir(out.path()).unwrap().count(), 0);
     assert!(
         run.stderr()
             .contains("knob `anti_alias` of `resvg`: `maybe` is not on/off"),

@@ -253,11 +253,10 @@ fn display(v: &KnobValue) -> String {
     v.to_string()
 }
 
-/// Checks that every `--knob` name belongs to at least one selected plugin.
-pub fn check_knob_names(
-    plugins: &[LoadedPlugin],
-    knobs: &[(String, String)],
-) -> Result<(), PlanError> {
+/// Checks that every `--knob` name belongs to at least one selected plugin, and that each
+/// value parses for every plugin with that knob: a command refuses them before it creates its
+/// run folder.
+pub fn check_knobs(plugins: &[LoadedPlugin], knobs: &[(String, String)]) -> Result<(), PlanError> {
     for (name, _) in knobs {
         let known = plugins.iter().any(|p| {
             p.renderer
@@ -272,6 +271,14 @@ pub fn check_knob_names(
                 name: name.clone(),
                 known: known_knobs(plugins),
             });
+        }
+    }
+    for p in plugins {
+        if let Some(r) = &p.renderer {
+            knob_settings(r, knobs)?;
+        }
+        if let Some(t) = &p.tessellator {
+            tess_knob_settings(t, knobs)?;
         }
     }
     Ok(())

@@ -67,7 +67,7 @@ pub fn run(plugin_args: &PluginArgs, args: &RenderArgs) -> Result<()> {
         std::slice::from_ref(&args.plugin),
         crate::load::Role::Renderer,
     )?;
-    plan::check_knob_names(&renderers, &args.knobs)?;
+    plan::check_knobs(&renderers, &args.knobs)?;
     let scene_args = SceneArgs {
         assets: vec![args.scene.clone()],
         font_dirs: args.font_dirs.clone(),

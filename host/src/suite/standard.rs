@@ -268,7 +268,7 @@ pub fn run(plugin_args: &PluginArgs, given: &RunArgs) -> Result<crate::suite::Ou
     if renderers.is_empty() && tessellators.is_empty() {
         bail!("no plugins to run for the selected suites (build them with `cargo build --release --workspace`, or see `host list`)");
     }
-    plan::check_knob_names(&plugins, &args.knobs)?;
+    plan::check_knobs(&plugins, &args.knobs)?;
     let roots = args.scenes.roots()?;
     let mut files = plan::scene_files(&roots);
     if args.scenes.assets.is_empty() {

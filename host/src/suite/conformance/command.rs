@@ -287,7 +287,7 @@ pub fn run(plugin_args: &PluginArgs, args: &ConformanceArgs) -> Result<Outcome> 
             }
         );
     }
-    plan::check_knob_names(&renderers, &args.knobs)?;
+    plan::check_knobs(&renderers, &args.knobs)?;
     let options = conf::scene_options(&args.corpus);
     crate::noteln!("host: {} tests; loading scenes", cases.len());
     let scenes = conf::scenes(&cases, &options);
