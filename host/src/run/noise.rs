@@ -269,7 +269,6 @@ pub fn judge(
         slow_core_kept: core.map_or(0, |(g, _)| g.slow_kept),
         interrupted_samples: core.map_or(0, |(g, _)| g.interrupted),
     };
-
     // /proc/stat counts in clock ticks (10 ms): below 20 ms of CPU nothing is said.
     let floor = 20e6;
     let measured = others >= floor && i.others_cores >= OTHERS_CORES;
