@@ -281,14 +281,23 @@ impl Gauged {
     }
 
     /// Which samples are kept: those at the `fastest` gauge's speed and not interrupted when
-    /// at least `keep_min` are, every sample otherwise.
+    /// at least `keep_min` are; else those not interrupted when as many are (a slow core's
+    /// sample timed the plugin at a slower speed, an interrupted one timed time it did not
+    /// run); every sample otherwise.
     pub fn mask(&self, fastest: Option<u64>, keep_min: usize) -> Vec<bool> {
         let on_cpu = self.on_cpu();
+        let enough = |m: &[bool]| m.iter().filter(|&&k| k).count() >= keep_min.max(1);
         let fast: Vec<bool> = (0..self.len())
             .map(|i| !self.slow(i, fastest, on_cpu))
             .collect();
-        if fast.iter().filter(|&&f| f).count() >= keep_min.max(1) {
-            fast
+        if enough(&fast) {
+            return fast;
+        }
+        let whole: Vec<bool> = (0..self.len())
+            .map(|i| !self.interrupted(i, on_cpu))
+            .collect();
+        if enough(&whole) {
+            whole
         } else {
             vec![true; self.len()]
         }
@@ -570,6 +579,24 @@ mod tests {
         assert_eq!((done.left_out, done.interrupted), (3, 3));
         let rec = record(&[&done]).unwrap();
         assert_eq!((rec.left_out, rec.interrupted), (3, 3));
+        // On a slow core for most samples, too few are fast to leave the slow out: the
+        // interrupted ones are left out all the same, the slow ones kept.
+        let mut g = Gauged::default();
+        for i in 0..10 {
+            let (gauge, off) = match i {
+                0 | 1 => (8_000, 0),
+                5 | 8 => (12_000, 1_000_000),
+                _ => (12_000, 0),
+            };
+            g.push_off(2_000_000 + off, gauge, off);
+        }
+        let f = g.fastest();
+        let done = g.finish(f, 5);
+        assert_eq!(
+            (done.times.len(), done.left_out, done.interrupted),
+            (8, 2, 2)
+        );
+        assert!(done.times.iter().all(|&t| t == 2_000_000));
         // Too few uninterrupted to leave the rest out: all kept, the mixture counted.
         let mut g = Gauged::default();
         for i in 0..6 {
