@@ -106,9 +106,11 @@ fn placed_burst(steps: u32) -> u64 {
     let mut x = [1u64, 2, 3, 4, 5, 6, 7, 8];
     let t = Instant::now();
     // SAFETY: the loop reads and writes only `x`'s eight words, through `p`, and counts `n`
-    // down from `steps` (at least 1).
+    // down from `steps` (at least 1). Each step loads the words the step before stored.
     unsafe {
         std::arch::asm!(
+            ".p2align 6",
+            "2:",
             "mov {a}, qword ptr [{p}]",
             "mov {b}, qword ptr [{p} + 8]",
             "mov {c}, qword ptr [{p} + 16]",
@@ -117,8 +119,6 @@ fn placed_burst(steps: u32) -> u64 {
             "mov {f}, qword ptr [{p} + 40]",
             "mov {g}, qword ptr [{p} + 48]",
             "mov {h}, qword ptr [{p} + 56]",
-            ".p2align 6",
-            "2:",
             "imul {a}, {mul}", "add {a}, {add}",
             "imul {b}, {mul}", "add {b}, {add}",
             "imul {c}, {mul}", "add {c}, {add}",
@@ -135,14 +135,6 @@ fn placed_burst(steps: u32) -> u64 {
             "mov qword ptr [{p} + 40], {f}",
             "mov qword ptr [{p} + 48], {g}",
             "mov qword ptr [{p} + 56], {h}",
-            "mov {a}, qword ptr [{p}]",
-            "mov {b}, qword ptr [{p} + 8]",
-            "mov {c}, qword ptr [{p} + 16]",
-            "mov {d}, qword ptr [{p} + 24]",
-            "mov {e}, qword ptr [{p} + 32]",
-            "mov {f}, qword ptr [{p} + 40]",
-            "mov {g}, qword ptr [{p} + 48]",
-            "mov {h}, qword ptr [{p} + 56]",
             "dec {n:e}",
             "jnz 2b",
             p = in(reg) x.as_mut_ptr(),
@@ -248,9 +240,8 @@ impl Gauged {
     /// Whether the plugin computes on the measuring thread: its median sample was not off
     /// its CPU (see [`INTERRUPTED`]); only then is a sample judged on its time off the CPU.
     pub fn on_cpu(&self) -> bool {
-        let mut off: Vec<bool> = (0..self.len()).map(|i| self.off_cpu(i)).collect();
-        off.sort_unstable();
-        !off.is_empty() && !off[off.len() / 2]
+        let on = (0..self.len()).filter(|&i| !self.off_cpu(i)).count();
+        on * 2 > self.len()
     }
 
     /// Whether sample `i` was interrupted, for a series `on_cpu`.
@@ -285,7 +276,11 @@ impl Gauged {
     /// sample timed the plugin at a slower speed, an interrupted one timed time it did not
     /// run); every sample otherwise.
     pub fn mask(&self, fastest: Option<u64>, keep_min: usize) -> Vec<bool> {
-        let on_cpu = self.on_cpu();
+        self.mask_on(fastest, keep_min, self.on_cpu())
+    }
+
+    /// [`Gauged::mask`], for a series whose [`Gauged::on_cpu`] is `on_cpu`.
+    fn mask_on(&self, fastest: Option<u64>, keep_min: usize, on_cpu: bool) -> Vec<bool> {
         let enough = |m: &[bool]| m.iter().filter(|&&k| k).count() >= keep_min.max(1);
         let fast: Vec<bool> = (0..self.len())
             .map(|i| !self.slow(i, fastest, on_cpu))
@@ -305,8 +300,8 @@ impl Gauged {
 
     /// The kept samples (see [`Gauged::mask`]) and what their gauges say.
     pub fn finish(self, fastest: Option<u64>, keep_min: usize) -> Finished {
-        let mask = self.mask(fastest, keep_min);
         let on_cpu = self.on_cpu();
+        let mask = self.mask_on(fastest, keep_min, on_cpu);
         let kept = mask.iter().filter(|&&k| k).count();
         let slow = (0..self.len())
             .filter(|&i| mask[i] && self.slow(i, fastest, on_cpu))
