@@ -573,3 +573,40 @@ fn frames_whose_thread_lost_its_cpu_are_left_out_and_counted() {
         "{row}"
     );
 }
+
+#[test]
+fn check_machine_reads_the_core_and_calls_a_machine_with_busy_loops_unsteady() {
+    let json = |r: &crate::support::Run| -> serde_json::Value {
+        serde_json::from_str(&r.stdout()).unwrap_or_else(|e| panic!("{e}: {}", r.stdout()))
+    };
+    // Whatever the machine does, one second gives its slices and a verdict that agrees with
+    // the exit code.
+    let r = host(&["check-machine", "--seconds", "1", "--json"], None);
+    let doc = json(&r);
+    assert_eq!(doc["schema"], "vgpu-bench/machine");
+    assert!(doc["slices"].as_u64().unwrap() > 100, "{doc}");
+    let (fast, median) = (
+        doc["fast_ns"].as_f64().unwrap(),
+        doc["median_ns"].as_f64().unwrap(),
+    );
+    assert!(fast > 0.0 && median >= fast, "{doc}");
+    let steady = doc["steady"].as_bool().unwrap();
+    assert_eq!(r.code(), Some(if steady { 0 } else { 4 }), "{doc}");
+    assert_eq!(
+        doc["reasons"].as_array().unwrap().is_empty(),
+        steady,
+        "{doc}"
+    );
+
+    // One busy loop per core: other processes take a core or more, and it says so.
+    let loops = busy_loops();
+    let r = host(&["check-machine", "--seconds", "2", "--json"], None);
+    stop(loops);
+    let doc = json(&r);
+    assert_eq!(r.code(), Some(4), "{doc}");
+    assert!(doc["others_cores"].as_f64().unwrap() >= 0.25, "{doc}");
+    let reasons = doc["reasons"].to_string();
+    assert!(reasons.contains("other processes used"), "{doc}");
+    let text = host(&["check-machine", "--seconds", "1"], None).stdout();
+    assert!(text.contains("a burst at its fast speed"), "{text}");
+}

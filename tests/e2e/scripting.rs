@@ -132,10 +132,21 @@ fn json_documents_keep_their_documented_shape() {
     assert_eq!(compare["schema"], "vgpu-bench/compare");
     assert!(compare["timings"].as_array().unwrap().len() >= 2);
 
+    // `check-machine`: its reasons are empty on a steady machine, so checked apart.
+    let m = host(&["check-machine", "--seconds", "1", "--json"], None).stdout();
+    let mut machine: Value = serde_json::from_str(&m).unwrap_or_else(|e| panic!("{e}: {m}"));
+    assert_eq!(machine["schema"], "vgpu-bench/machine");
+    let reasons = machine.as_object_mut().unwrap().remove("reasons").unwrap();
+    assert!(
+        reasons.as_array().unwrap().iter().all(Value::is_string),
+        "{reasons}"
+    );
+
     let doc = serde_json::json!({
         "list": shape(&list),
         "scenes": shape(&scenes_doc),
         "compare": shape(&compare),
+        "machine": shape(&machine),
     });
     let text = serde_json::to_string_pretty(&doc).unwrap() + "\n";
     let snapshot = root().join("tests/snapshots/json-shapes.json");

@@ -77,6 +77,10 @@ pub enum Commands {
     /// Check a plugin file against the contract: loading, then one tiny scene per feature
     /// (declared ones must render close to the reference); exit 0 only when it passes.
     CheckPlugin(CheckPluginArgs),
+    /// Whether this machine is steady enough now to time on and compare runs: its core's
+    /// speed, the hypervisor's steal and other processes, watched for a few seconds; exit 4
+    /// when not.
+    CheckMachine(crate::suite::machine_check::CheckMachineArgs),
     /// Internal: the worker process that runs one plugin.
     #[command(hide = true)]
     Worker(WorkerArgs),
@@ -273,6 +277,7 @@ pub fn execute(cli: Cli) -> Result<Outcome> {
                 bail!("{} does not pass its checks", args.path.display())
             }
         }
+        Commands::CheckMachine(args) => crate::suite::machine_check::run(&args),
         Commands::Worker(args) if args.probe => done(crate::run::worker::probe(
             &args.plugin_file,
             args.sandbox.as_ref(),

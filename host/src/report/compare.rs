@@ -349,6 +349,15 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
             unjudged += &format!(", {} {what}, not judged", count(v));
         }
     }
+    // Many rows not judged: say where to look before the summary (which stays the last line).
+    if count(Verdict::Noisy) * 10 > c.timings.len() {
+        out += &format!(
+            "{} of {} timings not judged for noise: `host check-machine` says whether this \
+             machine is steady now, and `--also-old`/`--also-new` join repeated runs of a side\n",
+            count(Verdict::Noisy),
+            c.timings.len()
+        );
+    }
     out += &format!(
         "compared {} timings at {:.0}% (a change counts when its 95% interval excludes 1{}): {} slower, {} faster, {} unchanged{unjudged}; {} broke, {} fixed, {} less accurate (> {} points), {} only in old, {} only in new\n",
         c.timings.len(),
@@ -563,5 +572,42 @@ mod tests {
         bare.interference = None;
         join_sittings(std::slice::from_mut(&mut new), vec![bare]);
         assert!(new.sittings.as_ref().unwrap().core_ns.is_empty());
+    }
+
+    #[test]
+    fn many_timings_not_judged_for_noise_point_at_check_machine() {
+        let th = Thresholds {
+            time: 0.05,
+            accuracy_pct: 0.05,
+            resamples: 50,
+            judge_noisy: false,
+            raw_speed: false,
+        };
+        let one = |verdict| TimingChange {
+            job: "resvg / a.svg".into(),
+            metric: "wet",
+            old_ns: 1e6,
+            new_ns: 1e6,
+            change: Change {
+                ratio: 1.0,
+                low: 0.9,
+                high: 1.1,
+            },
+            core: None,
+            verdict,
+        };
+        let mut c = Comparison {
+            timings: vec![one(Verdict::Noisy), one(Verdict::Unchanged)],
+            ..Comparison::default()
+        };
+        let text = render(&c, th, false);
+        assert!(text.contains("1 of 2 timings not judged for noise: `host check-machine`"));
+        assert!(text
+            .lines()
+            .last()
+            .unwrap()
+            .starts_with("compared 2 timings"));
+        c.timings = (0..10).map(|_| one(Verdict::Unchanged)).collect();
+        assert!(!render(&c, th, false).contains("check-machine"));
     }
 }

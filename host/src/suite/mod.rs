@@ -10,6 +10,8 @@ pub enum Outcome {
     Regressed,
     /// Ctrl-C stopped a run; what was measured is kept and `--resume` finishes it. 130.
     Interrupted,
+    /// `host check-machine` found the machine unsteady. 4.
+    Unsteady,
 }
 
 impl Outcome {
@@ -19,6 +21,7 @@ impl Outcome {
             Outcome::Done => 0,
             Outcome::Regressed => 3,
             Outcome::Interrupted => 130,
+            Outcome::Unsteady => 4,
         }
     }
 }
@@ -48,6 +51,7 @@ pub mod stability;
 pub mod check;
 pub mod render;
 pub mod bench;
+pub mod machine_check;
 
 /// Runs the jobs of a tool (conformance, effects, stability): files as usual, progress and
 /// status counts on the terminal; the tool prints its own tables.
