@@ -350,11 +350,11 @@ pub fn render(c: &Comparison, th: Thresholds, all: bool) -> String {
         }
     }
     // Many rows not judged: say where to look before the summary (which stays the last line).
-    if count(Verdict::Noisy) * 10 > c.timings.len() {
+    let noisy = count(Verdict::Noisy);
+    if noisy * 10 > c.timings.len() {
         out += &format!(
-            "{} of {} timings not judged for noise: `host check-machine` says whether this \
+            "{noisy} of {} timings not judged for noise: `host check-machine` says whether this \
              machine is steady now, and `--also-old`/`--also-new` join repeated runs of a side\n",
-            count(Verdict::Noisy),
             c.timings.len()
         );
     }
@@ -451,17 +451,22 @@ mod tests {
         r
     }
 
-    fn verdict_of(old: [f64; 2], new: [f64; 2]) -> Verdict {
-        let (mut a, mut b) = (vec![row(old[0])], vec![row(new[0])]);
-        join_sittings(&mut a, vec![row(old[1])]);
-        join_sittings(&mut b, vec![row(new[1])]);
-        let th = Thresholds {
+    /// compare's defaults (5%, 0.05 points), noisy rows not judged.
+    fn thresholds(raw_speed: bool) -> Thresholds {
+        Thresholds {
             time: 0.05,
             accuracy_pct: 0.05,
             resamples: 200,
             judge_noisy: false,
-            raw_speed: false,
-        };
+            raw_speed,
+        }
+    }
+
+    fn verdict_of(old: [f64; 2], new: [f64; 2]) -> Verdict {
+        let (mut a, mut b) = (vec![row(old[0])], vec![row(new[0])]);
+        join_sittings(&mut a, vec![row(old[1])]);
+        join_sittings(&mut b, vec![row(new[1])]);
+        let th = thresholds(false);
         let c = compare(&a, &b, th);
         assert_eq!(c.timings.len(), 1);
         c.timings[0].verdict
@@ -519,13 +524,7 @@ mod tests {
             r
         };
         let judge = |raw_speed: bool, old: &Row, new: &Row| {
-            let th = Thresholds {
-                time: 0.05,
-                accuracy_pct: 0.05,
-                resamples: 200,
-                judge_noisy: false,
-                raw_speed,
-            };
+            let th = thresholds(raw_speed);
             let c = compare(std::slice::from_ref(old), std::slice::from_ref(new), th);
             (c.timings[0].verdict, c.timings[0].core)
         };
@@ -576,13 +575,7 @@ mod tests {
 
     #[test]
     fn many_timings_not_judged_for_noise_point_at_check_machine() {
-        let th = Thresholds {
-            time: 0.05,
-            accuracy_pct: 0.05,
-            resamples: 50,
-            judge_noisy: false,
-            raw_speed: false,
-        };
+        let th = thresholds(false);
         let one = |verdict| TimingChange {
             job: "resvg / a.svg".into(),
             metric: "wet",
